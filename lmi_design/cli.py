@@ -57,16 +57,24 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--json", action="store_true", help="machine-readable result on stdout")
         sub.add_argument("--solver", choices=SOLVERS, help="override the config's solver")
         sub.add_argument("--quiet", action="store_true", help="no progress on stderr")
+        if entry.examples:
+            sub.add_argument("--example", choices=tuple(entry.examples),
+                             help="embedded example to use instead of --config (default: the first)")
         if name == "delay-stability":
             sub.add_argument("--max-delay", action="store_true", help="search the largest certifiable delay")
             sub.add_argument("--compare", action="store_true",
                              help="with --max-delay: each inequality (Jensen, Wirtinger, Bessel-Legendre 2, 3)")
+        if name == "containment-delay":
+            sub.add_argument("--max-delay", action="store_true",
+                             help="largest tau2 (tau1 fixed) the designed gains tolerate, with a delay-sweep table")
     return parser
 
 
-def _load_config(name: str, path: str | None) -> dict:
+def _load_config(name: str, path: str | None, example: str | None = None) -> dict:
+    if path is not None and example is not None:
+        raise _BadInput("--config and --example: give one of them, not both")
     try:
-        text = example_text(name) if path is None else Path(path).read_text(encoding="utf-8")
+        text = example_text(name, example) if path is None else Path(path).read_text(encoding="utf-8")
     except OSError as exc:
         raise _BadInput(f"--config: cannot read {path!r} ({exc.strerror})") from exc
     try:
@@ -90,16 +98,43 @@ def _progress(args: argparse.Namespace):
 
 def _run_design(args: argparse.Namespace) -> int:
     entry = get_design(args.command)
-    spec = entry.spec_type.from_dict(_load_config(args.command, args.config))
+    spec = entry.spec_type.from_dict(_load_config(args.command, args.config, getattr(args, "example", None)))
     if args.command == "delay-stability" and (args.max_delay or args.compare):
         return _run_max_delay(args, spec)
-    certificate = entry.design(spec, solver=args.solver)
+    if args.command == "containment-delay":
+        if args.max_delay:
+            return _run_containment_max_delay(args, spec)
+        certificate = entry.design(spec, solver=args.solver, progress=_progress(args))
+    else:
+        certificate = entry.design(spec, solver=args.solver)
     out = Path(args.out or f"{args.command}.cert.json")
     write_certificate(certificate, out)
+    gains = "".join(f"\n  {name} = {json.dumps(value)}" for name, value in certificate.gains.items())
     _emit(args, {"design": args.command, "status": "certified", "certificate": str(out),
-                 "digest": certificate.digest, "bounds": certificate.bounds},
-          f"certified: {out}\n  bounds: {json.dumps(certificate.bounds)}\n  digest: {certificate.digest}")
+                 "digest": certificate.digest, "gains": certificate.gains, "bounds": certificate.bounds},
+          f"certified: {out}{gains}\n  bounds: {json.dumps(certificate.bounds)}\n  digest: {certificate.digest}")
     return EXIT_OK
+
+
+def _run_containment_max_delay(args: argparse.Namespace, spec: Any) -> int:
+    module = importlib.import_module("lmi_design.designs.containment_delay")
+    outcome = module.max_delay(spec, solver=args.solver, progress=_progress(args))
+    path = None
+    if outcome.certificate is not None:
+        path = Path(args.out or "containment-delay.cert.json")
+        write_certificate(outcome.certificate, path)
+    header = f"{'tau2':>10}  {'verdict':<10}{'margin':>12}"
+    lines = [f"tau1 = {spec.plant.tau1}; gains designed at tau2 = {spec.plant.tau2}", header, "-" * len(header)]
+    for tau2, certified, margin in outcome.table:
+        lines.append(f"{tau2:>10.5f}  {'certified' if certified else 'refused':<10}"
+                     f"{(f'{margin:.3g}' if margin is not None else '-'):>12}")
+    shown = f"{outcome.max_delay:.5f}" if outcome.max_delay is not None else "none"
+    lines.append(f"largest verified tau2: {shown} (first refused: {outcome.lowest_refused}); certificate: {path or '-'}")
+    payload = {"max_delay": outcome.max_delay, "lowest_refused": outcome.lowest_refused,
+               "certificate": str(path) if path else None,
+               "table": [{"tau2": t, "certified": c, "margin": m} for t, c, m in outcome.table]}
+    _emit(args, payload, "\n".join(lines))
+    return EXIT_OK if outcome.max_delay is not None else EXIT_NOT_CERTIFIED
 
 
 def _slug(label: str) -> str:

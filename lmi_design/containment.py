@@ -118,11 +118,26 @@ class ContainmentPlant:
         return self.network.n_followers
 
 
-def closed_loop(plant: ContainmentPlant, G1: np.ndarray, G2: np.ndarray) -> DelaySystem:
+def closed_loop(
+    plant: ContainmentPlant, G1: np.ndarray, G2: np.ndarray, *, multiplier: str = "diagonal", jensen_gap: bool = True
+) -> DelaySystem:
     """The error system in ``(e, φ̃)`` coordinates for gains ``G1``, ``G2`` (derivation eq. (C4)).
 
     Delays are ``(τ2, τ1)``: ``A_delayed[0]`` acts on ``β(t − τ2)``; ``A_delayed[1] = 0`` exists so
     that the Lipschitz input can be bounded by ``e(t − τ1)``.
+
+    Parameters
+    ----------
+    plant : ContainmentPlant
+    G1, G2 : array_like
+        Gains, m×n and n×q.
+    multiplier : {"diagonal", "full", "scalar"}
+        Structure of the S-procedure multiplier of the repeated uncertainty (derivation (C5)):
+        one δ per agent block, the full commuting Θ, or the paper's single δ (Lemma 2 on the whole
+        block, as if ``I ⊗ H`` were an arbitrary full-block uncertainty).
+    jensen_gap : bool
+        Include the Jensen gap ``d`` of the nonlinearity as a disturbance through the same ``B_w``
+        (derivation (C7)); without it the system describes the case ``d ≡ 0`` only.
 
     Raises
     ------
@@ -156,9 +171,14 @@ def closed_loop(plant: ContainmentPlant, G1: np.ndarray, G2: np.ndarray) -> Dela
     F_tau2 = np.block([[zero_F, zero_F], [-np.kron(L3 @ L11, F2G1), np.kron(L3, F2G1)]])
     E_big = np.kron(np.eye(2 * M), plant.E)
     # one H(t) for every agent and both error blocks: H_big = I_{2M} ⊗ H (repeated block)
-    uncertainty = NormBoundedUncertainty(E_big, F0, (F_tau2, np.zeros_like(F0)), repeated=2 * M)
+    if multiplier not in ("diagonal", "full", "scalar"):
+        raise SpecError("design.multiplier", f"expected 'diagonal', 'full' or 'scalar', got {multiplier!r}")
+    uncertainty = NormBoundedUncertainty(E_big, F0, (F_tau2, np.zeros_like(F0)),
+                                         repeated=1 if multiplier == "scalar" else 2 * M,
+                                         multiplier="full" if multiplier == "scalar" else multiplier)
     Bw = np.vstack([np.kron(I_M, plant.D), np.kron(L11, plant.D)])
     G_tau1 = np.hstack([plant.lipschitz * np.eye(M * n), np.zeros((M * n, M * n))])
     zero_G = np.zeros_like(G_tau1)
     input_bound = InputBound(Bw, zero_G, (zero_G, G_tau1))
-    return DelaySystem(A0, (A_tau2, A_tau1), (plant.tau2, plant.tau1), uncertainty, input_bound)
+    return DelaySystem(A0, (A_tau2, A_tau1), (plant.tau2, plant.tau1), uncertainty, input_bound,
+                       Bw if jensen_gap else None)

@@ -124,7 +124,8 @@ def to_cvxpy(conditions: ConditionSet) -> CvxpyFormulation:
             trace = trace + cp.trace(variables[variable.name])
         elif variable.kind == "scalar":
             trace = trace + variables[variable.name][0, 0]
-    constraints.append(trace <= _trace_bound(conditions))
+    if not isinstance(trace, int):  # no symmetric or scalar variable: nothing to normalise
+        constraints.append(trace <= _trace_bound(conditions))
     return CvxpyFormulation(cp.Problem(cp.Maximize(margin), constraints), variables, margin)
 
 

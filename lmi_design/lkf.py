@@ -30,7 +30,7 @@ from typing import Literal, Sequence
 
 import numpy as np
 
-from lmi_design._exact import as_rational, rational_identity, rational_zeros
+from lmi_design._exact import as_rational, rational_identity, rational_matmul, rational_zeros
 from lmi_design.conditions import ConditionSet, MatrixCondition, Term, Variable
 from stability.errors import DimensionError, SpecError
 
@@ -41,6 +41,10 @@ __all__ = [
     "LKFChoice",
     "BlockStructure",
     "build_lkf_conditions",
+    "lyapunov_matrix",
+    "lyapunov_terms",
+    "multiplier_matrix",
+    "exp_lower_bound",
     "INEQUALITIES",
 ]
 
@@ -81,16 +85,23 @@ class NormBoundedUncertainty:
         uncertainty shared by identical agents.  The S-procedure then uses the commuting multiplier
         ``Θ ⊗ I`` (``Θ ≻ 0``, ``repeated × repeated``): ``pᵀ(Θ⊗I)p = qᵀ(Θ⊗ĤᵀĤ)q ≤ qᵀ(Θ⊗I)q``, which
         contains the scalar multiplier (``Θ = εI``) and is less conservative.  Default 1: one full block.
+    multiplier : {"full", "diagonal"}, optional
+        Structure of ``Θ`` for ``repeated > 1``. ``"diagonal"`` (one scalar per block, as if every
+        block had its own ``Ĥ``) is sound too, has ``repeated`` instead of ``repeated(repeated+1)/2``
+        multiplier scalars, and is much faster to solve; ``"full"`` (default) is less conservative.
     """
 
     E: np.ndarray
     F0: np.ndarray
     F_delayed: tuple[np.ndarray, ...] = ()
     repeated: int = 1
+    multiplier: Literal["full", "diagonal"] = "full"
 
     def __post_init__(self) -> None:
         if isinstance(self.repeated, bool) or not isinstance(self.repeated, int) or self.repeated < 1:
             raise SpecError("uncertainty.repeated", f"expected an integer ≥ 1, got {self.repeated!r}")
+        if self.multiplier not in ("full", "diagonal"):
+            raise SpecError("uncertainty.multiplier", f"expected 'full' or 'diagonal', got {self.multiplier!r}")
         object.__setattr__(self, "E", real_matrix("uncertainty.E", self.E))
         object.__setattr__(self, "F0", real_matrix("uncertainty.F0", self.F0))
         if self.E.shape[1] % self.repeated:
@@ -146,6 +157,10 @@ class DelaySystem:
         ``h_i > 0``, constant.
     uncertainty : NormBoundedUncertainty, optional
     input_bound : InputBound, optional
+    disturbance : (n, r) array_like, optional
+        ``B_d`` of an unbounded-energy disturbance ``d`` added to ``ẋ``: the conditions then prove
+        ``V̇ + 2αV ≤ γ‖d‖²`` (α from :class:`LKFChoice`, γ a decision variable), i.e. an ultimate bound
+        ``V ≤ γ sup‖d‖² / (2α)`` instead of asymptotic stability.
 
     Examples
     --------
@@ -159,6 +174,7 @@ class DelaySystem:
     delays: tuple[float, ...]
     uncertainty: NormBoundedUncertainty | None = None
     input_bound: InputBound | None = None
+    disturbance: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         A0 = real_matrix("system.A", self.A0)
@@ -198,6 +214,8 @@ class DelaySystem:
                 raise DimensionError("input", f"expected Bw with {n} rows and G0 with {n} columns")
             if bound.G_delayed and len(bound.G_delayed) != len(delayed):
                 raise DimensionError("input.G_delayed", f"expected {len(delayed)} matrices, got {len(bound.G_delayed)}")
+        if self.disturbance is not None:
+            object.__setattr__(self, "disturbance", real_matrix("disturbance.Bd", self.disturbance, rows=n))
 
     @property
     def n(self) -> int:
@@ -211,7 +229,7 @@ class DelaySystem:
 
     def with_delays(self, delays: Sequence[float]) -> "DelaySystem":
         """The same system with other delays."""
-        return DelaySystem(self.A0, self.A_delayed, tuple(delays), self.uncertainty, self.input_bound)
+        return DelaySystem(self.A0, self.A_delayed, tuple(delays), self.uncertainty, self.input_bound, self.disturbance)
 
 
 @dataclass(frozen=True)
@@ -225,6 +243,10 @@ class LKFChoice:
         Order ``N`` of the Bessel–Legendre inequality (``N ≥ 0``); fixed to 0
         for Jensen and 1 for Wirtinger.  The quadratic term then carries
         ``N`` Legendre projections per delay.
+    decay : float, optional
+        Decay rate ``α ≥ 0`` (default 0): the conditions prove ``V̇ + 2αV ≤ γ‖d‖²`` with the
+        exponentially weighted functional (derivation lkf.md eq. (10)); with no disturbance, α > 0
+        gives ``‖x(t)‖ ≤ c e^{−αt}``.
 
     Examples
     --------
@@ -236,8 +258,12 @@ class LKFChoice:
 
     inequality: Literal["jensen", "wirtinger", "bessel-legendre"]
     order: int | None = None
+    decay: float = 0.0
 
     def __post_init__(self) -> None:
+        if isinstance(self.decay, bool) or not isinstance(self.decay, (int, float)) or not 0 <= self.decay < np.inf:
+            raise SpecError("lkf.decay", f"expected a finite rate ≥ 0, got {self.decay!r}")
+        object.__setattr__(self, "decay", float(self.decay))
         if self.inequality not in INEQUALITIES:
             raise SpecError("lkf.inequality", f"expected one of {', '.join(INEQUALITIES)}, got {self.inequality!r}")
         fixed = {"jensen": 0, "wirtinger": 1}
@@ -275,6 +301,16 @@ class BlockStructure:
     Parameters
     ----------
     groups : tuple of (count, size, tag)
+    aligned : tuple of (tag, B), optional
+        Blocks ``P̂_tag`` of ``P`` constrained to ``P̂ B = B P̄`` (zhou2025's ``P1 B = B P``, the
+        constraint behind its change of variables ``V1 = P G1``). They are parametrised losslessly as
+        ``P̂ = B X Bᵀ + B⊥ Y B⊥ᵀ`` with ``X, Y ≻ 0`` (``[B B⊥]`` invertible, ``B⊥`` an exact basis of
+        the null space of ``Bᵀ``), so the variables are ``P_tag_X`` and ``P_tag_Y``.
+    weights : tuple of (tuple of float or None), optional
+        One entry per group: positive weights ``w_k`` of its copies, ``X = blockdiag_k(w_k X̂)`` —
+        the graph weighting ``diag(q) ⊗ X̂`` that a directed graph needs (identical blocks can be
+        infeasible for any gain when ``L11 + L11ᵀ`` is indefinite). The weights are fixed data, read
+        as exact binary rationals; ``None`` means all ones.
 
     Examples
     --------
@@ -283,6 +319,8 @@ class BlockStructure:
     """
 
     groups: tuple[tuple[int, int, str], ...]
+    aligned: tuple[tuple[str, np.ndarray], ...] = ()
+    weights: tuple[tuple[float, ...] | None, ...] = ()
 
     def __post_init__(self) -> None:
         groups = tuple((int(c), int(b), str(t)) for c, b, t in self.groups)
@@ -295,6 +333,35 @@ class BlockStructure:
             if sizes.setdefault(tag, size) != size:
                 raise SpecError("lkf.structure", f"groups sharing tag {tag!r} must have equal block sizes")
         object.__setattr__(self, "groups", groups)
+        aligned = []
+        for tag, B in self.aligned:
+            if tag not in sizes:
+                raise SpecError("lkf.structure.aligned", f"unknown tag {tag!r}; expected one of {sorted(sizes)}")
+            B = real_matrix("lkf.structure.aligned", B, rows=sizes[tag])
+            if np.linalg.matrix_rank(B) != B.shape[1] or B.shape[1] >= B.shape[0]:
+                raise SpecError("lkf.structure.aligned", f"expected B with full column rank < {sizes[tag]}, got shape {B.shape}")
+            aligned.append((tag, B))
+        object.__setattr__(self, "aligned", tuple(aligned))
+        weights = tuple(self.weights) or (None,) * len(groups)
+        if len(weights) != len(groups):
+            raise SpecError("lkf.structure.weights", f"expected {len(groups)} entries (one per group), got {len(weights)}")
+        checked = []
+        for (count, _, tag), entry in zip(groups, weights):
+            if entry is None:
+                checked.append(None)
+                continue
+            values = tuple(float(w) for w in entry)
+            if len(values) != count or not all(np.isfinite(w) and w > 0 for w in values):
+                raise SpecError("lkf.structure.weights", f"group {tag!r}: expected {count} positive weights, got {entry!r}")
+            checked.append(values)
+        object.__setattr__(self, "weights", tuple(checked))
+
+    def aligned_basis(self, tag: str) -> tuple[np.ndarray, np.ndarray] | None:
+        """``(B, B⊥)`` as exact rational matrices for an aligned tag, else ``None``."""
+        for name, B in self.aligned:
+            if name == tag:
+                return _aligned_basis(B)
+        return None
 
     @property
     def dimension(self) -> int:
@@ -311,11 +378,38 @@ class BlockStructure:
 
     def slices(self):
         """``(tag, column slice)`` of every copy of every block."""
+        for tag, cols, _ in self.weighted_slices():
+            yield tag, cols
+
+    def weighted_slices(self):
+        """``(tag, column slice, weight)`` of every copy of every block (weight a Fraction)."""
         offset = 0
-        for count, size, tag in self.groups:
-            for _ in range(count):
-                yield tag, slice(offset, offset + size)
+        for (count, size, tag), weights in zip(self.groups, self.weights):
+            for k in range(count):
+                yield tag, slice(offset, offset + size), Fraction(1) if weights is None else Fraction(weights[k])
                 offset += size
+
+
+def _aligned_basis(B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    # Exact rational null space of Bᵀ (sympy), so P̂ = B X Bᵀ + B⊥ Y B⊥ᵀ is exact in the verifier.
+    import sympy
+
+    exact = as_rational(B)
+    nullspace = sympy.Matrix(exact.T.tolist()).nullspace()
+    perp = np.array([[Fraction(int(sympy.fraction(v)[0]), int(sympy.fraction(v)[1])) for v in vector] for vector in nullspace],
+                    dtype=object).T
+    return exact, perp
+
+
+def exp_lower_bound(exponent: float) -> Fraction:
+    """A rational ``c ≤ e^{−exponent}`` (``exponent ≥ 0``): ``math.exp`` is within a few ulps, so a
+    relative ``2⁻⁴⁰`` below it is a guaranteed lower bound (a smaller factor on the negative integral
+    terms only weakens ``V̇``'s bound, so the LMI stays sound)."""
+    import math
+
+    if exponent == 0:
+        return Fraction(1)
+    return Fraction(math.exp(-exponent)) * (1 - Fraction(1, 2**40))
 
 
 class _Layout:
@@ -340,6 +434,8 @@ class _Layout:
                 add(("omega", i, k), n)
         if system.input_bound is not None:
             add(("w",), system.input_bound.Bw.shape[1])
+        if system.disturbance is not None:
+            add(("d",), system.disturbance.shape[1])
         if system.uncertainty is not None:
             add(("p",), system.uncertainty.E.shape[1])
         self.size = position
@@ -402,6 +498,8 @@ def build_lkf_conditions(
         e_xdot = e_xdot + layout.block(("xh", i), as_rational(A_i))
     if system.input_bound is not None:
         e_xdot = e_xdot + layout.block(("w",), as_rational(system.input_bound.Bw))
+    if system.disturbance is not None:
+        e_xdot = e_xdot + layout.block(("d",), as_rational(system.disturbance))
     if system.uncertainty is not None:
         e_xdot = e_xdot + layout.block(("p",), as_rational(system.uncertainty.E))
 
@@ -433,12 +531,22 @@ def build_lkf_conditions(
                             "positive", what)
         )
 
+    def aligned(name: str, tag: str):
+        # (B, B⊥) when the P block of this tag is constrained to P̂ B = B P̄, else None.
+        return structure.aligned_basis(tag) if name == "P" and structure is not None else None
+
     def lyapunov(name: str, size: int, what: str) -> None:
         # Declare P, S_i or R_i (or its structured blocks) with its positivity condition.
         if structure is None:
             parts = ((name, size),)
         else:
-            parts = tuple((f"{name}_{tag}", block) for tag, block in structure.tags)
+            parts = []
+            for tag, block in structure.tags:
+                basis = aligned(name, tag)
+                if basis is None:
+                    parts.append((f"{name}_{tag}", block))
+                else:  # P̂ = B X Bᵀ + B⊥ Y B⊥ᵀ ≻ 0  ⇔  X ≻ 0, Y ≻ 0
+                    parts += [(f"{name}_{tag}_X", basis[0].shape[1]), (f"{name}_{tag}_Y", basis[1].shape[1])]
         for part, block in parts:
             declare(part, block, "symmetric", what)
 
@@ -446,22 +554,37 @@ def build_lkf_conditions(
         # L X Rᵀ for the full matrix X, or Σ over copies L_k X̂ R_kᵀ when X = blockdiag(I ⊗ X̂).
         if structure is None:
             return [Term(name, left, right, **options)]
-        return [Term(f"{name}_{tag}", left[:, cols], right[:, cols], **options) for tag, cols in structure.slices()]
+        out = []
+        scale = Fraction(options.pop("scale", 1))
+        for tag, cols, weight in structure.weighted_slices():
+            basis = aligned(name, tag)
+            if basis is None:
+                out.append(Term(f"{name}_{tag}", left[:, cols], right[:, cols], scale=scale * weight, **options))
+            else:
+                for suffix, factor in zip(("X", "Y"), basis):
+                    out.append(Term(f"{name}_{tag}_{suffix}", rational_matmul(left[:, cols], factor),
+                                    rational_matmul(right[:, cols], factor), scale=scale * weight, **options))
+        return out
 
     lyapunov("P", size_xi, "V ≥ λmin(P)‖x(t)‖²: positivity of the quadratic term (eq. (3))")
     phi_terms: list[Term] = terms("P", Pi.T, Pi_dot.T, hermitian=True)  # d/dt ξᵀPξ = He(ξᵀ P ξ̇)
+    alpha = Fraction(choice.decay)
+    if alpha:
+        phi_terms += terms("P", Pi.T, Pi.T, scale=2 * alpha)  # + 2α ξᵀPξ (lkf.md eq. (10))
     for i in range(system.n_delays):
+        # e^{2α(s−t)} ≥ e^{−2αh_i} on [t−h_i, t]: the weighted integrals lose at most this factor
+        weight = exp_lower_bound(2 * choice.decay * system.delays[i])
         S_name, R_name = f"S{i + 1}", f"R{i + 1}"
         lyapunov(S_name, n, f"the single integral term of delay {i + 1} is nonnegative (eq. (3))")
         lyapunov(R_name, n, f"the double integral term of delay {i + 1} is nonnegative (eq. (3))")
         e_x, e_xh = layout.select(("x",)), layout.select(("xh", i))
         phi_terms += terms(S_name, e_x.T, e_x.T)
-        phi_terms += terms(S_name, e_xh.T, e_xh.T, scale=-1)
+        phi_terms += terms(S_name, e_xh.T, e_xh.T, scale=-weight)
         phi_terms += terms(R_name, e_xdot.T, e_xdot.T, scale=h[i] ** 2)
         # −h ∫ ẋᵀRẋ ≤ −Σ_{k=0}^{N} (2k+1) χ_kᵀ R χ_k  (Bessel–Legendre, eq. (7)).
         for k in range(N + 1):
             chi = _chi(layout, i, k)
-            phi_terms += terms(R_name, chi.T, chi.T, scale=-(2 * k + 1))
+            phi_terms += terms(R_name, chi.T, chi.T, scale=-(2 * k + 1) * weight)
 
     def on_states(current: np.ndarray, delayed: tuple[np.ndarray, ...]) -> np.ndarray:
         # The map ζ ↦ M0 x(t) + Σ_i M_i x(t − h_i) (q = F ζ of the uncertainty, G ζ of the input bound).
@@ -480,12 +603,18 @@ def build_lkf_conditions(
         unc = system.uncertainty
         F = on_states(unc.F0, unc.F_delayed)
         e_p = layout.select(("p",))
-        if unc.repeated == 1:
+        K = unc.repeated
+        b = unc.E.shape[1] // K
+        if K == 1:
             s_procedure("eps_uncertainty", F, e_p, "S-procedure multiplier of pᵀp ≤ qᵀq, p = H q, ‖H‖ ≤ 1 (eq. (8))")
+        elif unc.multiplier == "diagonal":
+            # Θ = diag(θ_a): block a alone is a full-block S-procedure with its own scalar.
+            for a in range(K):
+                rows = list(range(a * b, (a + 1) * b))
+                s_procedure(f"theta_uncertainty_{a + 1}", F[rows, :], e_p[rows, :],
+                            f"S-procedure multiplier of block {a + 1} of the repeated uncertainty (eq. (8))")
         else:
             # q(Θ⊗I)q − p(Θ⊗I)p with Θ ⊗ I_b written as Σ_r over the r-th component of every block.
-            K = unc.repeated
-            b = unc.E.shape[1] // K
             declare("Theta_uncertainty", K, "symmetric",
                     "S-procedure multiplier Θ ⊗ I of the repeated uncertainty I ⊗ Ĥ (eq. (8'))")
             for r in range(b):
@@ -496,6 +625,10 @@ def build_lkf_conditions(
         bound = system.input_bound
         s_procedure("lambda_input", on_states(bound.G0, bound.G_delayed), layout.select(("w",)),
                     "S-procedure multiplier of wᵀw ≤ ‖G ζ‖² (eq. (8))")
+    if system.disturbance is not None:
+        declare("gamma_disturbance", 1, "scalar", "gain of the disturbance in V̇ + 2αV ≤ γ‖d‖² (lkf.md eq. (10))")
+        e_d = layout.select(("d",))
+        phi_terms.append(Term("gamma_disturbance", e_d.T, e_d.T, scale=-1))
 
     conditions.append(
         MatrixCondition(
@@ -503,8 +636,86 @@ def build_lkf_conditions(
             f"V̇ ≤ ζᵀΦζ < 0 for ζ ≠ 0 ({choice.label}, derivation eq. (9))",
         )
     )
-    notes = (
-        f"LKF with {N} Legendre projection(s) per delay, {choice.label} inequality",
-        "guarantee: asymptotic stability for the constant delays stored in the problem",
-    )
+    if system.disturbance is not None:
+        guarantee = (f"guarantee: V̇ + 2αV ≤ γ‖d‖² with α = {choice.decay!r} for the constant delays stored in the "
+                     "problem (ultimate bound V ≤ γ sup‖d‖²/(2α))")
+    elif choice.decay:
+        guarantee = f"guarantee: exponential stability with rate α = {choice.decay!r} for the constant delays stored"
+    else:
+        guarantee = "guarantee: asymptotic stability for the constant delays stored in the problem"
+    notes = (f"LKF with {N} Legendre projection(s) per delay, {choice.label} inequality", guarantee)
     return ConditionSet(tuple(variables), tuple(conditions), notes)
+
+
+def lyapunov_matrix(values: dict, name: str, size: int, *, structure: BlockStructure | None = None) -> np.ndarray:
+    """The full float64 matrix ``P``, ``S_i`` or ``R_i`` of a solution, expanding a block structure.
+
+    Parameters
+    ----------
+    values : mapping of str to array
+        Decision values (as in a certificate's ``decision``).
+    name : str
+        ``"P"``, ``"S1"``, ``"R2"``, …
+    size : int
+        Full dimension.
+    structure : BlockStructure, optional
+
+    Examples
+    --------
+    >>> s = BlockStructure(((2, 1, "a"), (1, 1, "b")))
+    >>> lyapunov_matrix({"P_a": [[2.0]], "P_b": [[3.0]]}, "P", 3, structure=s).diagonal().tolist()
+    [2.0, 2.0, 3.0]
+    """
+    if structure is None:
+        return np.array(values[name], dtype=np.float64).reshape(size, size)
+    out = np.zeros((size, size))
+    for tag, cols, weight in structure.weighted_slices():
+        basis = structure.aligned_basis(tag) if name == "P" else None
+        if basis is None:
+            block = np.array(values[f"{name}_{tag}"], dtype=np.float64)
+        else:
+            B, perp = (np.array(b, dtype=np.float64) for b in basis)
+            X = np.array(values[f"{name}_{tag}_X"], dtype=np.float64)
+            Y = np.array(values[f"{name}_{tag}_Y"], dtype=np.float64)
+            block = B @ X @ B.T + perp @ Y @ perp.T
+        out[cols, cols] = float(weight) * block
+    return out
+
+
+def multiplier_matrix(values: dict, uncertainty: NormBoundedUncertainty) -> np.ndarray:
+    """The S-procedure multiplier on ``p`` (``εI``, ``Θ ⊗ I`` or ``diag(θ_a) ⊗ I``) of a solution."""
+    K = uncertainty.repeated
+    b = uncertainty.E.shape[1] // K
+    if K == 1:
+        return float(np.asarray(values["eps_uncertainty"]).ravel()[0]) * np.eye(b)
+    if uncertainty.multiplier == "diagonal":
+        theta = [float(np.asarray(values[f"theta_uncertainty_{a + 1}"]).ravel()[0]) for a in range(K)]
+        return np.kron(np.diag(theta), np.eye(b))
+    return np.kron(np.array(values["Theta_uncertainty"], dtype=np.float64), np.eye(b))
+
+
+def lyapunov_terms(name: str, size: int, *, structure: BlockStructure | None = None, scale: object = 1) -> list[Term]:
+    """Terms whose sum is ``scale ·`` the full matrix ``P``, ``S_i`` or ``R_i`` (size × size), for extra
+    conditions on a solution such as ``P − ρI ≻ 0``; the same variables as :func:`build_lkf_conditions`.
+
+    Examples
+    --------
+    >>> from lmi_design.conditions import MatrixCondition, evaluate_float
+    >>> s = BlockStructure(((2, 1, "a"),))
+    >>> c = MatrixCondition("P", 2, tuple(lyapunov_terms("P", 2, structure=s)), "positive")
+    >>> evaluate_float(c, {"P_a": [[3.0]]}).tolist()
+    [[3.0, 0.0], [0.0, 3.0]]
+    """
+    identity = rational_identity(size)
+    if structure is None:
+        return [Term(name, identity, identity, scale=scale)]
+    out = []
+    for tag, cols, weight in structure.weighted_slices():
+        basis = structure.aligned_basis(tag) if name == "P" else None
+        if basis is None:
+            out.append(Term(f"{name}_{tag}", identity[:, cols], identity[:, cols], scale=Fraction(scale) * weight))
+        else:
+            for suffix, factor in zip(("X", "Y"), basis):
+                selected = rational_matmul(identity[:, cols], factor)
+                out.append(Term(f"{name}_{tag}_{suffix}", selected, selected, scale=Fraction(scale) * weight))
+    return out

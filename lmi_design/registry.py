@@ -10,7 +10,7 @@ Adding a design means adding its module here and nothing else.
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from typing import Any, Callable
 
@@ -21,6 +21,7 @@ __all__ = ["DesignEntry", "Claim", "Rebuilt", "design_names", "get_design", "exa
 
 _MODULES = {
     "delay-stability": "lmi_design.designs.delay_stability",
+    "containment-delay": "lmi_design.designs.containment_delay",
 }
 
 
@@ -59,6 +60,7 @@ class DesignEntry:
     rebuild: Callable[[Any], Rebuilt]
     example: str
     scenario: str | None = None
+    examples: dict[str, str] = field(default_factory=dict)
 
 
 def design_names() -> tuple[str, ...]:
@@ -79,7 +81,19 @@ def get_design(name: str) -> DesignEntry:
     return importlib.import_module(_MODULES[name]).DESIGN
 
 
-def example_text(name: str) -> str:
-    """The embedded TOML example of a design."""
+def example_text(name: str, example: str | None = None) -> str:
+    """The embedded TOML example of a design (its default, or the named one of ``examples``).
+
+    Raises
+    ------
+    SpecError
+        For an unknown example name, listing the known ones.
+    """
     entry = get_design(name)
-    return resources.files("lmi_design").joinpath(f"examples/{entry.example}").read_text("utf-8")
+    filename = entry.example
+    if example is not None:
+        if example not in entry.examples:
+            known = ", ".join(entry.examples) or "none"
+            raise SpecError("--example", f"expected one of {known} for {name}, got {example!r}")
+        filename = entry.examples[example]
+    return resources.files("lmi_design").joinpath(f"examples/{filename}").read_text("utf-8")

@@ -1,0 +1,618 @@
+"""Design ``containment-delay``: observer-based robust containment under delays (zhou2025).
+
+The four pieces of the pattern: :class:`ContainmentDelaySpec`, :func:`design`, :func:`rebuild`
+and the scenario :mod:`sims.containment_delay`. :func:`max_delay` bisects the largest τ2 the
+designed gains tolerate.
+
+What a certificate of this design guarantees (docs/derivations/containment_delay.md (C7)): for
+the agents (1) with the protocol (2) and the stored G1, G2, every ``H(t)`` with ``‖H(t)‖ ≤ 1`` common
+to all agents, every nonlinearity with the stored Lipschitz constant and the stored constant delays,
+the followers' hull deviations ``e = x_F − (W ⊗ I) x_L`` and observer errors satisfy
+
+    ‖β(t)‖ ≤ c e^{−αt} ‖β(0)‖ + κ sup_s ‖d(s)‖,   ‖d‖ ≤ √M · ℓ · sup spread(leaders)
+
+(constant initial history), where ``d`` is the Jensen gap of the nonlinearity on the leaders. Every
+follower's distance to the leaders' convex hull is at most ``‖e_k‖ ≤ ‖β‖``. Containment is
+asymptotic when the leaders' spread tends to zero (then ``d → 0``), and otherwise holds up to the
+radius ``κ √M ℓ Δ`` for a leader spread bounded by ``Δ``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from fractions import Fraction
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from lmi_design.certificate import Certificate
+from lmi_design.conditions import ConditionSet, MatrixCondition, Term
+from lmi_design.containment import ContainmentPlant, closed_loop
+from lmi_design.containment_synthesis import gain_step_conditions, nominal_gains
+from lmi_design.lkf import BlockStructure, LKFChoice, build_lkf_conditions, lyapunov_matrix, lyapunov_terms
+from lmi_design.registry import Claim, DesignEntry, Rebuilt
+from lmi_design.solve import DEFAULT_SOLVER, SOLVERS, solve_conditions
+from stability.errors import InfeasibleError, SpecError
+from stability.network import Network
+
+__all__ = [
+    "ContainmentDelaySpec",
+    "DesignOptions",
+    "Nonlinearity",
+    "SimulationSetup",
+    "MaxDelayOutcome",
+    "design",
+    "rebuild",
+    "certify_gains",
+    "max_delay",
+    "synthesise",
+    "graph_weights",
+    "structure_for",
+    "LYAPUNOV_FORMS",
+    "DESIGN",
+]
+
+#: ``paper``: one P1 for both error blocks with P1 B = B P (zhou2025 Theorem 1); ``blocks``: separate
+#: identical agent blocks for the hull deviation and the observer error; ``full``: one unstructured P.
+LYAPUNOV_FORMS = ("paper", "blocks", "full")
+MULTIPLIERS = ("diagonal", "full", "scalar")
+
+_SECTIONS = {
+    "system": {"A", "B", "C", "D"},
+    "uncertainty": {"E", "F1", "F2"},
+    "nonlinearity": {"kind", "gain", "lipschitz"},
+    "delays": {"tau1", "tau2"},
+    "network": {"followers", "leaders", "edges"},
+    "design": {"solver", "lyapunov", "multiplier", "decay", "iterations", "margin", "nominal_scale", "G1", "G2",
+               "leader_spread"},
+    "simulation": {"t_end", "dt", "x0", "phi0", "uncertainty", "observer"},
+}
+_REQUIRED = {"system": ("A", "B", "C", "D"), "uncertainty": ("E", "F1", "F2"), "delays": ("tau1", "tau2"),
+             "network": ("followers", "leaders", "edges")}
+
+
+def _check_keys(config: Any, allowed: set[str], where: str) -> None:
+    if not isinstance(config, Mapping):
+        raise SpecError(where or "config", f"expected a table, got {type(config).__name__}")
+    unknown = sorted(set(config) - allowed)
+    if unknown:
+        raise SpecError(f"{where}.{unknown[0]}" if where else unknown[0],
+                        f"unknown key; expected one of {', '.join(sorted(allowed))}")
+
+
+def _number(value: Any, field: str, *, low: float = -math.inf, strict: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+            or value < low or (strict and value == low):
+        bound = f"> {low}" if strict else f"≥ {low}"
+        raise SpecError(field, f"expected a finite number {bound}, got {value!r}")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class Nonlinearity:
+    """``g(x) = gain · sin(x)`` componentwise (``kind = "sin"``) or ``g = 0`` (``kind = "none"``).
+
+    ``lipschitz`` is the constant the certificate relies on; it must be at least ``|gain|`` (the
+    Lipschitz constant of ``gain · sin``), larger values are allowed (more conservative).
+    """
+
+    kind: str = "sin"
+    gain: float = 0.5
+    lipschitz: float = 0.5
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("sin", "none"):
+            raise SpecError("nonlinearity.kind", f"expected 'sin' or 'none', got {self.kind!r}")
+        gain = _number(self.gain, "nonlinearity.gain")
+        lipschitz = _number(self.lipschitz, "nonlinearity.lipschitz", low=0.0)
+        needed = abs(gain) if self.kind == "sin" else 0.0
+        if lipschitz < needed:
+            raise SpecError("nonlinearity.lipschitz",
+                            f"expected ≥ |gain| = {needed} (the Lipschitz constant of gain·sin), got {lipschitz}")
+        object.__setattr__(self, "gain", gain)
+        object.__setattr__(self, "lipschitz", lipschitz)
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        """Evaluate ``g`` elementwise."""
+        return self.gain * np.sin(x) if self.kind == "sin" else np.zeros_like(x)
+
+
+@dataclass(frozen=True, kw_only=True)
+class DesignOptions:
+    """How the gains are found and certified (the config's ``[design]`` table).
+
+    Parameters
+    ----------
+    solver : str
+        One of :data:`lmi_design.solve.SOLVERS`.
+    lyapunov : {"paper", "blocks", "full"}
+        Structure of the LKF matrices (:data:`LYAPUNOV_FORMS`).
+    multiplier : {"diagonal", "full", "scalar"}
+        How the δ scalars of Lemma 2 are chosen: one per agent block, a full commuting Θ, or one δ.
+    decay : float
+        Decay rate α > 0 proved by the functional.
+    iterations : int
+        Alternating steps (A: LKF matrices, B: gains) after the nominal design.
+    margin : float
+        Smallest solver margin accepted before verification (≥ 0; verification decides anyway).
+    nominal_scale : float
+        Gain scale ``c`` of the nominal (delay-free Riccati) design.
+    G1, G2 : array_like or None
+        Fixed gains to certify instead of synthesising (both or neither).
+    leader_spread : float or None
+        An assumed bound ``Δ`` on the leaders' spread ``max ‖x_i − x_j‖``; the certificate then
+        states the containment radius ``κ √M ℓ Δ``.
+    """
+
+    solver: str = DEFAULT_SOLVER
+    lyapunov: str = "blocks"
+    multiplier: str = "diagonal"
+    decay: float = 0.02
+    iterations: int = 3
+    margin: float = 0.0
+    nominal_scale: float = 0.5
+    G1: Any = None
+    G2: Any = None
+    leader_spread: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.solver not in SOLVERS:
+            raise SpecError("design.solver", f"expected one of {', '.join(SOLVERS)}, got {self.solver!r}")
+        if self.lyapunov not in LYAPUNOV_FORMS:
+            raise SpecError("design.lyapunov", f"expected one of {', '.join(LYAPUNOV_FORMS)}, got {self.lyapunov!r}")
+        if self.multiplier not in MULTIPLIERS:
+            raise SpecError("design.multiplier", f"expected one of {', '.join(MULTIPLIERS)}, got {self.multiplier!r}")
+        _number(self.decay, "design.decay", low=0.0, strict=True)
+        if isinstance(self.iterations, bool) or not isinstance(self.iterations, int) or not 0 <= self.iterations <= 50:
+            raise SpecError("design.iterations", f"expected an integer 0 … 50, got {self.iterations!r}")
+        _number(self.margin, "design.margin", low=0.0)
+        _number(self.nominal_scale, "design.nominal_scale", low=0.0, strict=True)
+        if (self.G1 is None) != (self.G2 is None):
+            raise SpecError("design.G1" if self.G1 is None else "design.G2", "give both G1 and G2, or neither")
+        if self.leader_spread is not None:
+            _number(self.leader_spread, "design.leader_spread", low=0.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class SimulationSetup:
+    """The closed-loop run ``design-gains simulate`` performs (not part of the guarantee).
+
+    ``x0`` (N×n, followers first) and ``phi0`` (M×n) are constant initial histories;
+    ``uncertainty`` is ``"paper"`` (``H(t) = diag(0.1 sin t, 0.1, …)``) or ``"none"``; ``observer``
+    is ``"paper"`` (protocol (2) as printed, with the true ``A + ΔA``, ``B + ΔB``) or ``"nominal"``.
+    """
+
+    t_end: float = 30.0
+    dt: float | None = None
+    x0: Any = None
+    phi0: Any = None
+    uncertainty: str = "paper"
+    observer: str = "paper"
+
+    def __post_init__(self) -> None:
+        _number(self.t_end, "simulation.t_end", low=0.0, strict=True)
+        if self.dt is not None:
+            _number(self.dt, "simulation.dt", low=0.0, strict=True)
+        if self.uncertainty not in ("paper", "none"):
+            raise SpecError("simulation.uncertainty", f"expected 'paper' or 'none', got {self.uncertainty!r}")
+        if self.observer not in ("paper", "nominal"):
+            raise SpecError("simulation.observer", f"expected 'paper' or 'nominal', got {self.observer!r}")
+
+
+def _network(config: Mapping[str, Any]) -> Network:
+    followers, leaders = config["followers"], config["leaders"]
+    for field_name, value in (("network.followers", followers), ("network.leaders", leaders)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise SpecError(field_name, f"expected an integer ≥ 1, got {value!r}")
+    return Network.from_edges(config["edges"], n_followers=followers, n_leaders=leaders)
+
+
+@dataclass(frozen=True)
+class ContainmentDelaySpec:
+    """Spec of the ``containment-delay`` design (see the module docstring for the guarantee).
+
+    Examples
+    --------
+    >>> import tomllib
+    >>> from lmi_design.registry import example_text
+    >>> spec = ContainmentDelaySpec.from_dict(tomllib.loads(example_text("containment-delay")))
+    >>> spec.plant.M, spec.plant.network.n_leaders, spec.plant.tau2
+    (8, 3, 0.35)
+    """
+
+    plant: ContainmentPlant
+    nonlinearity: Nonlinearity
+    options: DesignOptions
+    simulation: SimulationSetup = field(default_factory=SimulationSetup)
+    edges: tuple[tuple[int, int, float], ...] = ()
+
+    @classmethod
+    def from_dict(cls, config: Mapping[str, Any]) -> "ContainmentDelaySpec":
+        """Build from a config mapping (the TOML file's tables); errors name the field."""
+        _check_keys(config, set(_SECTIONS), "")
+        for section, keys in _SECTIONS.items():
+            if section in config:
+                _check_keys(config[section], keys, section)
+        for section, keys in _REQUIRED.items():
+            if section not in config:
+                raise SpecError(section, f"missing table; expected [{section}] with {', '.join(keys)}")
+            for key in keys:
+                if key not in config[section]:
+                    raise SpecError(f"{section}.{key}", "missing")
+        nonlinearity = Nonlinearity(**config.get("nonlinearity", {}))
+        network = _network(config["network"])
+        system, unc, delays = config["system"], config["uncertainty"], config["delays"]
+        plant = ContainmentPlant(A=system["A"], B=system["B"], C=system["C"], D=system["D"], E=unc["E"],
+                                 F1=unc["F1"], F2=unc["F2"], lipschitz=nonlinearity.lipschitz,
+                                 tau1=delays["tau1"], tau2=delays["tau2"], network=network)
+        options = DesignOptions(**config.get("design", {}))
+        if options.G1 is not None:
+            closed_loop(plant, options.G1, options.G2)  # dimension check of the fixed gains, naming gains.G1/G2
+        simulation = SimulationSetup(**config.get("simulation", {}))
+        edges = tuple((int(r), int(s), float(w)) for r, s, w in config["network"]["edges"])
+        return cls(plant, nonlinearity, options, simulation, edges)
+
+    def to_dict(self) -> dict:
+        """The certificate's ``problem`` field: every matrix, the edge list, the delays, the options."""
+        p = self.plant
+        options = {"solver": self.options.solver, "lyapunov": self.options.lyapunov,
+                   "multiplier": self.options.multiplier, "decay": self.options.decay,
+                   "iterations": self.options.iterations, "margin": self.options.margin,
+                   "nominal_scale": self.options.nominal_scale}
+        if self.options.G1 is not None:
+            options["G1"] = np.asarray(self.options.G1, dtype=float).tolist()
+            options["G2"] = np.asarray(self.options.G2, dtype=float).tolist()
+        if self.options.leader_spread is not None:
+            options["leader_spread"] = self.options.leader_spread
+        simulation = {"t_end": self.simulation.t_end, "uncertainty": self.simulation.uncertainty,
+                      "observer": self.simulation.observer}
+        for key in ("dt", "x0", "phi0"):
+            value = getattr(self.simulation, key)
+            if value is not None:
+                simulation[key] = np.asarray(value, dtype=float).tolist() if key != "dt" else value
+        return {
+            "system": {"A": p.A.tolist(), "B": p.B.tolist(), "C": p.C.tolist(), "D": p.D.tolist()},
+            "uncertainty": {"E": p.E.tolist(), "F1": p.F1.tolist(), "F2": p.F2.tolist()},
+            "nonlinearity": {"kind": self.nonlinearity.kind, "gain": self.nonlinearity.gain,
+                             "lipschitz": self.nonlinearity.lipschitz},
+            "delays": {"tau1": p.tau1, "tau2": p.tau2},
+            "network": {"followers": p.M, "leaders": p.network.n_leaders,
+                        "edges": [[r, s, w] for r, s, w in self.edges]},
+            "design": options,
+            "simulation": simulation,
+        }
+
+    def with_tau2(self, tau2: float) -> "ContainmentDelaySpec":
+        """The same spec with another transmission delay."""
+        return replace(self, plant=replace(self.plant, tau2=tau2))
+
+    def with_gains(self, G1: Any, G2: Any) -> "ContainmentDelaySpec":
+        """The same spec certifying fixed gains."""
+        return replace(self, options=replace(self.options, G1=np.asarray(G1).tolist(), G2=np.asarray(G2).tolist()))
+
+
+def graph_weights(L11: np.ndarray) -> tuple[float, ...]:
+    """Weights ``q_k = η_k/ξ_k`` (``ξ = L11⁻¹1``, ``η = L11⁻ᵀ1``), for which ``QL11 + L11ᵀQ ≻ 0``."""
+    ones = np.ones(L11.shape[0])
+    xi, eta = np.linalg.solve(L11, ones), np.linalg.solve(L11.T, ones)
+    q = eta / xi
+    return tuple(float(v) for v in q / q.max())
+
+
+def structure_for(plant: ContainmentPlant, lyapunov: str) -> BlockStructure | None:
+    """The :class:`BlockStructure` of a Lyapunov form (``None`` for ``"full"``)."""
+    M, n = plant.M, plant.n
+    if lyapunov == "full":
+        return None
+    weights = graph_weights(plant.network.L11)
+    if lyapunov == "paper":
+        return BlockStructure(((M, n, "P1"), (M, n, "P1")), aligned=(("P1", plant.B),), weights=(weights, weights))
+    return BlockStructure(((M, n, "e"), (M, n, "obs")), weights=(weights, weights))
+
+
+def _choice(spec: ContainmentDelaySpec) -> LKFChoice:
+    return LKFChoice("jensen", decay=spec.options.decay)
+
+
+def _bound_conditions(spec: ContainmentDelaySpec, rho: float, c_transient: float) -> tuple[MatrixCondition, ...]:
+    # P ⪰ ρI (so V ≥ ρ‖β‖²) and P + Σ h_i S_i ⪯ c I (so V(0) ≤ c‖β(0)‖² for a constant history).
+    size = 2 * spec.plant.M * spec.plant.n
+    structure = structure_for(spec.plant, spec.options.lyapunov)
+    identity = np.eye(size)
+    floor = MatrixCondition(
+        "P>rho", size, tuple(lyapunov_terms("P", size, structure=structure))
+        + (Term(None, identity, identity, scale=-Fraction(rho)),), "positive",
+        "P − ρI ≻ 0: V ≥ ρ‖β‖² (the floor in κ and c, bounds.lyapunov_floor)")
+    terms = [Term(None, identity, identity, scale=Fraction(c_transient))]
+    terms += lyapunov_terms("P", size, structure=structure, scale=-1)
+    for i, h in enumerate((spec.plant.tau2, spec.plant.tau1)):
+        terms += lyapunov_terms(f"S{i + 1}", size, structure=structure, scale=-Fraction(h))
+    ceiling = MatrixCondition("transient", size, tuple(terms), "positive",
+                              "cI − P − Σ h_i S_i ≻ 0: V(0) ≤ c‖β(0)‖² for a constant history (bounds.transient_gain)")
+    return floor, ceiling
+
+
+def _lkf_conditions(spec: ContainmentDelaySpec, G1: Any, G2: Any) -> ConditionSet:
+    system = closed_loop(spec.plant, G1, G2, multiplier=spec.options.multiplier)
+    return build_lkf_conditions(system, _choice(spec), structure=structure_for(spec.plant, spec.options.lyapunov))
+
+
+def _derived_bounds(spec: ContainmentDelaySpec, gamma: float, rho: float, c_transient: float) -> dict:
+    alpha = spec.options.decay
+    kappa = math.sqrt(gamma / (2 * alpha * rho))
+    per_spread = kappa * math.sqrt(spec.plant.M) * spec.plant.lipschitz
+    bounds = {
+        "tau1": spec.plant.tau1,
+        "tau2": spec.plant.tau2,
+        "decay_rate": alpha,
+        "lyapunov_floor": rho,
+        "transient_constant": c_transient,
+        "transient_gain": math.sqrt(c_transient / rho),
+        "ultimate_gain": kappa,
+        "radius_per_leader_spread": per_spread,
+    }
+    if spec.options.leader_spread is not None:
+        bounds["containment_radius"] = per_spread * spec.options.leader_spread
+    return bounds
+
+
+def _assumptions(spec: ContainmentDelaySpec) -> list:
+    p = spec.plant
+    out = [
+        {"name": "constant delays", "statement": "τ1 (state delay in g) and τ2 (transmission delay) are constant",
+         "value": {"tau1": p.tau1, "tau2": p.tau2}},
+        {"name": "norm-bounded uncertainty",
+         "statement": "[ΔA ΔB] = E H(t) [F1 F2] with ‖H(t)‖₂ ≤ 1 for all t, the same H(t) for every agent",
+         "value": 1.0},
+        {"name": "Lipschitz nonlinearity",
+         "statement": "‖g(a) − g(b)‖ ≤ ℓ‖a − b‖ for all a, b (Euclidean, per agent)", "value": p.lipschitz},
+        {"name": "graph", "statement": "every follower is reached by a leader; cooperative weights (W ≥ 0)"},
+        {"name": "constant initial history",
+         "statement": "transient bound c·e^{−αt}‖β(0)‖ assumes x, φ constant on [−max τ, 0]"},
+    ]
+    if spec.options.leader_spread is not None:
+        out.append({"name": "leader spread", "statement": "max_{i,j leaders} ‖x_i(t) − x_j(t)‖ ≤ Δ for all t",
+                    "value": spec.options.leader_spread})
+    return out
+
+
+def _guarantee_text(spec: ContainmentDelaySpec) -> str:
+    return ("‖β(t)‖ ≤ transient_gain·e^{−αt}‖β(0)‖ + ultimate_gain·sup‖d‖ with β = (e, φ̃), e_k = x_k − Σ W_ki x_i "
+            "(so dist(x_k, hull) ≤ ‖β‖) and ‖d‖ ≤ √M·ℓ·spread(leaders); containment is asymptotic when the "
+            "leaders' spread tends to 0, and within radius_per_leader_spread·Δ for a spread bounded by Δ")
+
+
+@dataclass
+class _Iterate:
+    G1: np.ndarray
+    G2: np.ndarray
+    result: Any
+    conditions: ConditionSet
+
+
+def _step_a(spec: ContainmentDelaySpec, G1, G2, solver: str) -> _Iterate:
+    conditions = _lkf_conditions(spec, G1, G2)
+    return _Iterate(np.asarray(G1, float), np.asarray(G2, float), solve_conditions(conditions, solver=solver), conditions)
+
+
+def synthesise(spec: ContainmentDelaySpec, *, solver: str | None = None,
+               progress: Callable[[str], None] | None = None) -> tuple[_Iterate, list[dict]]:
+    """The alternating synthesis (derivation (C8)); returns the best step-A iterate and the history."""
+    solver = solver or spec.options.solver
+    say = progress or (lambda message: None)
+    history: list[dict] = []
+    if spec.options.G1 is not None:
+        best = _step_a(spec, spec.options.G1, spec.options.G2, solver)
+        history.append({"step": "A", "margin": best.result.margin, "gains": "fixed"})
+        return best, history
+    start = time.perf_counter()
+    # Starting points in order: the Riccati design, a lower-gain one, and no feedback at all (which is
+    # the feasible start when A is Hurwitz and high gains only hurt under the delays).
+    scale = spec.options.nominal_scale
+    candidates = [(f"riccati c={scale:g}", *nominal_gains(spec.plant, scale=scale)),
+                  (f"riccati c={scale / 4:g}", *nominal_gains(spec.plant, scale=scale / 4)),
+                  ("zero", np.zeros((spec.plant.m, spec.plant.n)), np.zeros((spec.plant.n, spec.plant.q)))]
+    best = current = None
+    for label, G1, G2 in candidates:
+        current = _step_a(spec, G1, G2, solver)
+        history.append({"step": "A", "iteration": 0, "start": label, "margin": current.result.margin})
+        say(f"start {label}: margin {current.result.margin:.3g} ({time.perf_counter() - start:.1f} s)")
+        if best is None or current.result.margin > best.result.margin:
+            best = current
+        if current.result.strictly_feasible:
+            break
+    current = best
+    structure = structure_for(spec.plant, spec.options.lyapunov)
+    for iteration in range(1, spec.options.iterations + 1):
+        if not current.result.strictly_feasible:
+            break  # step B needs R_i, Θ ≻ 0 from a feasible step A
+        gain_step = gain_step_conditions(spec.plant, current.result.values, choice=_choice(spec), structure=structure,
+                                         multiplier=spec.options.multiplier)
+        step_b = solve_conditions(gain_step, solver="cvxopt-direct")
+        if not step_b.values:
+            break
+        candidate = _step_a(spec, step_b.values["G1"], step_b.values["G2"], solver)
+        history.append({"step": "B+A", "iteration": iteration, "margin": candidate.result.margin})
+        say(f"iteration {iteration}: margin {candidate.result.margin:.3g} ({time.perf_counter() - start:.1f} s)")
+        if candidate.result.margin <= best.result.margin * (1 + 1e-3):
+            if candidate.result.margin > best.result.margin:
+                best = candidate
+            break
+        best = current = candidate
+    return best, history
+
+
+def design(spec: ContainmentDelaySpec, *, solver: str | None = None,
+           progress: Callable[[str], None] | None = None) -> Certificate:
+    """Find gains (or take the fixed ones), certify them and return a verified certificate.
+
+    Raises
+    ------
+    InfeasibleError
+        When no strictly feasible point is found or the point cannot be verified; the message names
+        the failing condition and points to ``--max-delay``.
+    """
+    solver = solver or spec.options.solver
+    best, history = synthesise(spec, solver=solver, progress=progress)
+    result = best.result
+    hint = "try a smaller tau2 (design-gains containment-delay --max-delay), design.lyapunov = 'full', or smaller uncertainty"
+    if not result.values or not result.strictly_feasible or result.margin < spec.options.margin:
+        failing = sorted(result.residuals.items(), key=lambda item: -item[1])[:1]
+        which = f"; worst condition {failing[0][0]} (residual {failing[0][1]:.3g})" if failing else ""
+        raise InfeasibleError(f"τ2 = {spec.plant.tau2}: no strictly feasible LKF point (solver {result.solver}: "
+                              f"{result.status.value}, margin {result.margin:.3g}){which}; {hint}")
+    values = result.values
+    size = 2 * spec.plant.M * spec.plant.n
+    structure = structure_for(spec.plant, spec.options.lyapunov)
+    P = lyapunov_matrix(values, "P", size, structure=structure)
+    S_sum = sum(h * lyapunov_matrix(values, f"S{i + 1}", size, structure=structure)
+                for i, h in enumerate((spec.plant.tau2, spec.plant.tau1)))
+    # Round ρ down and c up to short decimals: they are stated numbers, proved by the two extra conditions.
+    rho = float(f"{0.999 * np.linalg.eigvalsh(P)[0]:.6g}")
+    c_transient = float(f"{1.001 * np.linalg.eigvalsh(P + S_sum)[-1]:.6g}")
+    gamma = float(np.asarray(values["gamma_disturbance"]).ravel()[0])
+    bounds = _derived_bounds(spec, gamma, rho, c_transient)
+    decision = {name: value.tolist() for name, value in values.items()}
+    decision["G1"], decision["G2"] = best.G1.tolist(), best.G2.tolist()
+    checks = [{"name": name, "verdict": "INFO", "value": value,
+               "meaning": "float64 λmax (negative condition) or −λmin (positive condition) at the solver's point"}
+              for name, value in result.residuals.items()]
+    checks.append({"name": "synthesis", "verdict": "INFO", "value": history,
+                   "meaning": "alternating synthesis: step-A margin after each iteration (derivation (C8))"})
+    checks.append({"name": "guarantee", "verdict": "INFO", "value": _guarantee_text(spec),
+                   "meaning": "what the verified conditions prove (docs/derivations/containment_delay.md (C7))"})
+    draft = Certificate.create(
+        design="containment-delay", problem=spec.to_dict(), decision=decision,
+        gains={"G1": best.G1.tolist(), "G2": best.G2.tolist()}, bounds=bounds,
+        assumptions=_assumptions(spec), checks=checks, solver=result.to_dict(),
+    )
+    from lmi_design.verify import verify
+
+    report = verify(draft)
+    if not report.verified:
+        raise InfeasibleError(f"τ2 = {spec.plant.tau2}: the solver's point is not verified ({report.message}); {hint}")
+    verdicts = {c.name: c.verdict.value for c in report.conditions}
+    checks = [dict(c, verdict=verdicts.get(c["name"], c["verdict"])) for c in checks]
+    return draft.replace(checks=checks, verification=report.to_dict())
+
+
+def certify_gains(spec: ContainmentDelaySpec, G1: Any, G2: Any, *, solver: str | None = None) -> Certificate:
+    """Certify fixed gains (e.g. the paper's printed ones) with the spec's LKF form."""
+    return design(spec.with_gains(G1, G2), solver=solver)
+
+
+def rebuild(certificate: Certificate) -> Rebuilt:
+    """Rebuild the conditions of a ``containment-delay`` certificate from ``problem`` and ``decision``."""
+    spec = ContainmentDelaySpec.from_dict(certificate.problem)
+    decision = dict(certificate.decision)
+    try:
+        G1, G2 = decision.pop("G1"), decision.pop("G2")
+        bounds = certificate.bounds
+        rho, c_transient = float(bounds["lyapunov_floor"]), float(bounds["transient_constant"])
+    except KeyError as exc:
+        raise SpecError(f"certificate.{exc.args[0]}", "missing") from exc
+    lkf = _lkf_conditions(spec, G1, G2)
+    conditions = ConditionSet(lkf.variables, lkf.conditions + _bound_conditions(spec, rho, c_transient), lkf.notes)
+    values = conditions.check_values(decision)
+    gamma = float(np.asarray(values["gamma_disturbance"]).ravel()[0])
+    recomputed = _derived_bounds(spec, gamma, rho, c_transient)
+    claims = [
+        Claim("gains.G1", certificate.gains.get("G1"), G1, certificate.gains.get("G1") == G1,
+              "the stored G1 is exactly the decision G1 the conditions were built with"),
+        Claim("gains.G2", certificate.gains.get("G2"), G2, certificate.gains.get("G2") == G2,
+              "the stored G2 is exactly the decision G2 the conditions were built with"),
+    ]
+    for key, value in recomputed.items():
+        stored = bounds.get(key)
+        holds = isinstance(stored, (int, float)) and math.isclose(stored, value, rel_tol=1e-12, abs_tol=0.0)
+        claims.append(Claim(f"bounds.{key}", stored, value, holds,
+                            "recomputed from γ (decision), α, ρ, c and the problem (module docstring)"))
+    return Rebuilt(conditions, values, tuple(claims))
+
+
+@dataclass(frozen=True)
+class MaxDelayOutcome:
+    """Outcome of :func:`max_delay`: the largest verified τ2 for the designed gains, and the sweep.
+
+    Attributes
+    ----------
+    max_delay : float or None
+    certificate : Certificate or None
+        Verified at ``max_delay`` (the gains of the design at the spec's τ2).
+    lowest_refused : float or None
+    table : tuple of (tau2, certified, margin)
+        Every τ2 tried, in order.
+    """
+
+    max_delay: float | None
+    certificate: Certificate | None
+    lowest_refused: float | None
+    table: tuple[tuple[float, bool, float | None], ...]
+
+
+def max_delay(spec: ContainmentDelaySpec, *, solver: str | None = None, rel_tol: float = 1e-3,
+              progress: Callable[[str], None] | None = None) -> MaxDelayOutcome:
+    """Bisect the largest τ2 (τ1 fixed) at which the spec's gains are *verified*.
+
+    The gains are designed once at the spec's τ2 (or taken fixed from the spec); each trial then
+    certifies those gains at another τ2. The answer is the largest τ2 whose certificate passed
+    verification; LKF feasibility is not proved monotone in τ2, so it is the largest verified value
+    the bisection met.
+    """
+    say = progress or (lambda message: None)
+    if spec.options.G1 is None:
+        base = design(spec, solver=solver, progress=progress)
+        spec = spec.with_gains(base.gains["G1"], base.gains["G2"])
+    table: list[tuple[float, bool, float | None]] = []
+
+    def attempt(tau2: float) -> Certificate | None:
+        try:
+            certificate = design(spec.with_tau2(tau2), solver=solver)
+        except InfeasibleError:
+            table.append((tau2, False, None))
+            say(f"τ2 = {tau2:.5g} refused")
+            return None
+        table.append((tau2, True, float(certificate.solver.get("margin", float("nan")))))
+        say(f"τ2 = {tau2:.5g} certified")
+        return certificate
+
+    tau2 = spec.plant.tau2
+    best = attempt(tau2)
+    low, high = (tau2, None) if best else (None, tau2)
+    while best and high is None and tau2 < 100:
+        tau2 *= 2
+        certificate = attempt(tau2)
+        if certificate:
+            low, best = tau2, certificate
+        else:
+            high = tau2
+    while low is None and tau2 > 1e-4:
+        tau2 /= 2
+        certificate = attempt(tau2)
+        if certificate:
+            low, best = tau2, certificate
+        else:
+            high = tau2
+    if low is not None and high is not None:
+        while high - low > rel_tol * low:
+            middle = (low + high) / 2
+            certificate = attempt(middle)
+            if certificate:
+                low, best = middle, certificate
+            else:
+                high = middle
+    return MaxDelayOutcome(low, best, high, tuple(sorted(table)))
+
+
+DESIGN = DesignEntry(
+    name="containment-delay",
+    summary="observer-based robust containment under state and transmission delays (zhou2025)",
+    spec_type=ContainmentDelaySpec,
+    design=design,
+    rebuild=rebuild,
+    example="containment_delay_zhou2025.toml",
+    scenario="sims.containment_delay",
+    examples={"zhou2025": "containment_delay_zhou2025.toml", "oscillator": "containment_delay_oscillator.toml"},
+)
