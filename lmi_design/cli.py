@@ -21,7 +21,15 @@ from lmi_design.certificate import read_certificate, write_certificate
 from lmi_design.registry import design_names, example_text, get_design
 from lmi_design.solve import SOLVERS
 from lmi_design.verify import verify
-from stability.errors import CertificateError, DigestMismatchError, InfeasibleError, SolverError, SpecError
+from stability.errors import (
+    CertificateError,
+    DigestMismatchError,
+    GraphError,
+    InfeasibleError,
+    MatrixValidationError,
+    SolverError,
+    SpecError,
+)
 
 __all__ = ["main", "build_parser"]
 
@@ -241,7 +249,7 @@ def _main(argv: Sequence[str] | None) -> int:
         if args.command == "simulate":
             return _run_simulate(args)
         return _run_design(args)
-    except (SpecError, CertificateError, _BadInput) as exc:
+    except (SpecError, GraphError, MatrixValidationError, CertificateError, _BadInput) as exc:
         print(f"design-gains: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except InfeasibleError as exc:

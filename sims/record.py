@@ -2,7 +2,7 @@
 
 A run directory holds
 
-* ``trajectory.npz`` — arrays ``t`` (m,), ``x`` (m, n), ``diverged`` (bool),
+* ``trajectories.npz`` — arrays ``t`` (m,), ``x`` (m, n), ``diverged`` (bool),
   ``diverged_at`` (float, NaN when the run did not diverge),
   ``certificate_digest`` (str) and ``metadata`` (a JSON string);
 * ``metrics.json`` — the metrics with sorted keys, finite numbers only, and
@@ -29,7 +29,7 @@ from stability.errors import SpecError
 
 __all__ = ["atomic_write", "json_ready", "write_run", "TRAJECTORY_FILE", "METRICS_FILE"]
 
-TRAJECTORY_FILE = "trajectory.npz"
+TRAJECTORY_FILE = "trajectories.npz"
 METRICS_FILE = "metrics.json"
 
 
@@ -144,7 +144,7 @@ def write_run(
     >>> with tempfile.TemporaryDirectory() as folder:
     ...     paths = write_run(folder, trajectory=tr, metrics={"final_norm": 0.5}, certificate_digest="sha256:00")
     ...     print([p.name for p in paths], json.loads(paths[1].read_text()))
-    ['trajectory.npz', 'metrics.json'] {'certificate_digest': 'sha256:00', 'final_norm': 0.5}
+    ['trajectories.npz', 'metrics.json'] {'certificate_digest': 'sha256:00', 'final_norm': 0.5}
     """
     if not isinstance(certificate_digest, str) or not certificate_digest:
         raise SpecError("certificate_digest", f"expected a non-empty string, got {certificate_digest!r}")

@@ -52,7 +52,7 @@ def test_closed_loop_matches_agents_and_protocol(seed: int, zhou2025_network) ->
     eps_of = lambda s: np.kron(L11, np.eye(n)) @ e_of(s)
     direct = np.concatenate([e_of(x_dot), eps_of(x_dot) - phi_dot.ravel()])
 
-    system = closed_loop(plant, G1, G2)
+    system = closed_loop(plant, G1, G2, multiplier="full")
     H_big = np.kron(np.eye(2 * M), H)
     unc = system.uncertainty
     A0 = system.A0 + unc.E @ H_big @ unc.F0
@@ -128,7 +128,7 @@ def test_paper_gains_are_certified_with_separate_blocks(zhou2025_network) -> Non
         prove_positive_definite_enclosure,
     )
 
-    system = closed_loop(_plant(zhou2025_network), PRINTED_G1, PRINTED_G2)
+    system = closed_loop(_plant(zhou2025_network), PRINTED_G1, PRINTED_G2, multiplier="full", jensen_gap=False)
     structure = BlockStructure(((8, 2, "e"), (8, 2, "obs")))
     conditions = build_lkf_conditions(system, LKFChoice("jensen"), structure=structure)
     result = solve_conditions(conditions, solver="cvxopt-direct")
@@ -143,7 +143,7 @@ def test_paper_gains_are_certified_with_separate_blocks(zhou2025_network) -> Non
 
 @pytest.mark.slow
 def test_paper_structure_cannot_certify_the_paper_gains(zhou2025_network) -> None:
-    system = closed_loop(_plant(zhou2025_network), PRINTED_G1, PRINTED_G2)
+    system = closed_loop(_plant(zhou2025_network), PRINTED_G1, PRINTED_G2, multiplier="full", jensen_gap=False)
     structure = BlockStructure(((8, 2, "P1"), (8, 2, "P1")))
     conditions = build_lkf_conditions(system, LKFChoice("jensen"), structure=structure)
     assert not solve_conditions(conditions, solver="cvxopt-direct").strictly_feasible

@@ -120,14 +120,14 @@ def test_out_dir_writes_the_record(tmp_path):
     cert = certificate(1.0)
     result = simulate_certificate(cert, t_end=10.0, out_dir=tmp_path / "run")
     names = sorted(p.name for p in (tmp_path / "run").iterdir())
-    assert names == ["metrics.json", "norm.png", "trajectory.npz"]  # and no temporary files left
-    assert [p.name for p in result.paths] == ["trajectory.npz", "metrics.json", "norm.png"]
+    assert names == ["metrics.json", "norm.png", "trajectories.npz"]  # and no temporary files left
+    assert [p.name for p in result.paths] == ["trajectories.npz", "metrics.json", "norm.png"]
     text = (tmp_path / "run" / "metrics.json").read_text("utf-8")
     stored = json.loads(text, parse_constant=lambda token: pytest.fail(f"non-finite {token} in metrics.json"))
     assert text == json.dumps(stored, sort_keys=True, indent=2, ensure_ascii=False) + "\n"
     assert stored["certificate_digest"] == cert.digest == result.metrics["certificate_digest"]
     assert stored == json.loads(json.dumps(dict(result.metrics)))
-    with np.load(tmp_path / "run" / "trajectory.npz") as arrays:
+    with np.load(tmp_path / "run" / "trajectories.npz") as arrays:
         np.testing.assert_array_equal(arrays["t"], result.trajectory.t)
         np.testing.assert_array_equal(arrays["x"], result.trajectory.x)
         assert str(arrays["certificate_digest"]) == cert.digest and not bool(arrays["diverged"])
