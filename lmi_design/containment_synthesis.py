@@ -29,10 +29,13 @@ import scipy.linalg
 
 from lmi_design.conditions import ConditionSet, MatrixCondition, Term, Variable, evaluate_float
 from lmi_design.containment import ContainmentPlant, closed_loop
+from lmi_design._exact import to_float
 from lmi_design.lkf import (
     BlockStructure,
     LKFChoice,
     _Layout,
+    _state_map,
+    _xdot_map,
     build_lkf_conditions,
     lyapunov_matrix,
     multiplier_matrix,
@@ -130,27 +133,6 @@ def gain_factors(plant: ContainmentPlant, layout: _Layout) -> dict[str, GainFact
     return {"G1": GainFactors(tuple(G1_state), tuple(G1_unc)), "G2": GainFactors(tuple(G2_state), ())}
 
 
-def _zeta_maps(system, layout: _Layout) -> tuple[np.ndarray, np.ndarray]:
-    # Ξ (ẋ = Ξ ζ) and F (q = F ζ) of a closed loop, in float64.
-    xdot = np.zeros((system.n, layout.size))
-    F = np.zeros((system.uncertainty.E.shape[1], layout.size))
-
-    def put(target, key, matrix):
-        start, width = layout.offsets[key]
-        target[:, start : start + width] += matrix
-
-    put(xdot, ("x",), system.A0)
-    put(F, ("x",), system.uncertainty.F0)
-    for i, A_i in enumerate(system.A_delayed):
-        put(xdot, ("xh", i), A_i)
-        put(F, ("xh", i), system.uncertainty.F_delayed[i])
-    put(xdot, ("w",), system.input_bound.Bw)
-    if system.disturbance is not None:
-        put(xdot, ("d",), system.disturbance)
-    put(xdot, ("p",), system.uncertainty.E)
-    return xdot, F
-
-
 def gain_step_conditions(
     plant: ContainmentPlant,
     values: dict,
@@ -180,7 +162,9 @@ def gain_step_conditions(
     base = build_lkf_conditions(system, choice, structure=structure)
     phi = next(c for c in base.conditions if c.name == "Phi<0")
     Phi0 = evaluate_float(phi, values)
-    xdot0, F0 = _zeta_maps(system, layout)
+    # Ξ0 (ẋ = Ξ0 ζ) and F(0) (q = F ζ): the builder's own maps, in float64 for this search step.
+    xdot0 = to_float(_xdot_map(system, layout))
+    F0 = to_float(_state_map(layout, system.uncertainty.F0, system.uncertainty.F_delayed))
     size_x = system.n
     P = lyapunov_matrix(values, "P", size_x, structure=structure)
     R = [lyapunov_matrix(values, f"R{i + 1}", size_x, structure=structure) for i in range(system.n_delays)]

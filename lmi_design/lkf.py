@@ -466,6 +466,45 @@ def _chi(layout: _Layout, i: int, k: int) -> np.ndarray:
     return chi
 
 
+def _state_map(layout: _Layout, current: np.ndarray, delayed: tuple[np.ndarray, ...]) -> np.ndarray:
+    """The map ζ ↦ M0 x(t) + Σ_i M_i x(t − h_i), exact (q = F ζ of the uncertainty, G ζ of the input bound)."""
+    out = layout.block(("x",), as_rational(current))
+    for i, matrix in enumerate(delayed):
+        out = out + layout.block(("xh", i), as_rational(matrix))
+    return out
+
+
+def _xdot_map(system: DelaySystem, layout: _Layout) -> np.ndarray:
+    """``e_xdot`` with ``ẋ = e_xdot ζ`` (eq. (1)), exact."""
+    e_xdot = _state_map(layout, system.A0, system.A_delayed)
+    if system.input_bound is not None:
+        e_xdot = e_xdot + layout.block(("w",), as_rational(system.input_bound.Bw))
+    if system.disturbance is not None:
+        e_xdot = e_xdot + layout.block(("d",), as_rational(system.disturbance))
+    if system.uncertainty is not None:
+        e_xdot = e_xdot + layout.block(("p",), as_rational(system.uncertainty.E))
+    return e_xdot
+
+
+def _structured_terms(name: str, left: np.ndarray, right: np.ndarray, structure: BlockStructure | None,
+                      **options) -> list[Term]:
+    """``L X Rᵀ`` for the full matrix X, or Σ over copies ``w_k L_k X̂ R_kᵀ`` when X = blockdiag(w_k X̂),
+    with an aligned P block expanded as ``B X Bᵀ + B⊥ Y B⊥ᵀ``."""
+    if structure is None:
+        return [Term(name, left, right, **options)]
+    out = []
+    scale = Fraction(options.pop("scale", 1))
+    for tag, cols, weight in structure.weighted_slices():
+        basis = structure.aligned_basis(tag) if name == "P" else None
+        if basis is None:
+            out.append(Term(f"{name}_{tag}", left[:, cols], right[:, cols], scale=scale * weight, **options))
+        else:
+            for suffix, factor in zip(("X", "Y"), basis):
+                out.append(Term(f"{name}_{tag}_{suffix}", rational_matmul(left[:, cols], factor),
+                                rational_matmul(right[:, cols], factor), scale=scale * weight, **options))
+    return out
+
+
 def build_lkf_conditions(
     system: DelaySystem, choice: LKFChoice, *, structure: BlockStructure | None = None
 ) -> ConditionSet:
@@ -492,16 +531,7 @@ def build_lkf_conditions(
     N = choice.projections
     h = [Fraction(value) for value in system.delays]
 
-    # ẋ = e_xdot ζ (eq. (1)).
-    e_xdot = layout.block(("x",), as_rational(system.A0))
-    for i, A_i in enumerate(system.A_delayed):
-        e_xdot = e_xdot + layout.block(("xh", i), as_rational(A_i))
-    if system.input_bound is not None:
-        e_xdot = e_xdot + layout.block(("w",), as_rational(system.input_bound.Bw))
-    if system.disturbance is not None:
-        e_xdot = e_xdot + layout.block(("d",), as_rational(system.disturbance))
-    if system.uncertainty is not None:
-        e_xdot = e_xdot + layout.block(("p",), as_rational(system.uncertainty.E))
+    e_xdot = _xdot_map(system, layout)  # ẋ = e_xdot ζ (eq. (1))
 
     # ξ = Π ζ and ξ̇ = Π_d ζ, with h_i Ω̇_k = χ_k (eq. (5)).
     rows = [layout.select(("x",))]
@@ -551,20 +581,7 @@ def build_lkf_conditions(
             declare(part, block, "symmetric", what)
 
     def terms(name: str, left: np.ndarray, right: np.ndarray, **options) -> list[Term]:
-        # L X Rᵀ for the full matrix X, or Σ over copies L_k X̂ R_kᵀ when X = blockdiag(I ⊗ X̂).
-        if structure is None:
-            return [Term(name, left, right, **options)]
-        out = []
-        scale = Fraction(options.pop("scale", 1))
-        for tag, cols, weight in structure.weighted_slices():
-            basis = aligned(name, tag)
-            if basis is None:
-                out.append(Term(f"{name}_{tag}", left[:, cols], right[:, cols], scale=scale * weight, **options))
-            else:
-                for suffix, factor in zip(("X", "Y"), basis):
-                    out.append(Term(f"{name}_{tag}_{suffix}", rational_matmul(left[:, cols], factor),
-                                    rational_matmul(right[:, cols], factor), scale=scale * weight, **options))
-        return out
+        return _structured_terms(name, left, right, structure, **options)
 
     lyapunov("P", size_xi, "V ≥ λmin(P)‖x(t)‖²: positivity of the quadratic term (eq. (3))")
     phi_terms: list[Term] = terms("P", Pi.T, Pi_dot.T, hermitian=True)  # d/dt ξᵀPξ = He(ξᵀ P ξ̇)
@@ -586,13 +603,6 @@ def build_lkf_conditions(
             chi = _chi(layout, i, k)
             phi_terms += terms(R_name, chi.T, chi.T, scale=-(2 * k + 1) * weight)
 
-    def on_states(current: np.ndarray, delayed: tuple[np.ndarray, ...]) -> np.ndarray:
-        # The map ζ ↦ M0 x(t) + Σ_i M_i x(t − h_i) (q = F ζ of the uncertainty, G ζ of the input bound).
-        out = layout.block(("x",), as_rational(current))
-        for i, matrix in enumerate(delayed):
-            out = out + layout.block(("xh", i), as_rational(matrix))
-        return out
-
     def s_procedure(name: str, q: np.ndarray, p: np.ndarray, what: str) -> None:
         # ε (qᵀq − pᵀp) ≥ 0 added to V̇ with a scalar multiplier ε > 0 (eq. (8)).
         declare(name, 1, "scalar", what)
@@ -601,7 +611,7 @@ def build_lkf_conditions(
 
     if system.uncertainty is not None:
         unc = system.uncertainty
-        F = on_states(unc.F0, unc.F_delayed)
+        F = _state_map(layout, unc.F0, unc.F_delayed)
         e_p = layout.select(("p",))
         K = unc.repeated
         b = unc.E.shape[1] // K
@@ -623,7 +633,7 @@ def build_lkf_conditions(
                 phi_terms.append(Term("Theta_uncertainty", e_p.T[:, columns], e_p.T[:, columns], scale=-1))
     if system.input_bound is not None:
         bound = system.input_bound
-        s_procedure("lambda_input", on_states(bound.G0, bound.G_delayed), layout.select(("w",)),
+        s_procedure("lambda_input", _state_map(layout, bound.G0, bound.G_delayed), layout.select(("w",)),
                     "S-procedure multiplier of wᵀw ≤ ‖G ζ‖² (eq. (8))")
     if system.disturbance is not None:
         declare("gamma_disturbance", 1, "scalar", "gain of the disturbance in V̇ + 2αV ≤ γ‖d‖² (lkf.md eq. (10))")
@@ -707,15 +717,4 @@ def lyapunov_terms(name: str, size: int, *, structure: BlockStructure | None = N
     [[3.0, 0.0], [0.0, 3.0]]
     """
     identity = rational_identity(size)
-    if structure is None:
-        return [Term(name, identity, identity, scale=scale)]
-    out = []
-    for tag, cols, weight in structure.weighted_slices():
-        basis = structure.aligned_basis(tag) if name == "P" else None
-        if basis is None:
-            out.append(Term(f"{name}_{tag}", identity[:, cols], identity[:, cols], scale=Fraction(scale) * weight))
-        else:
-            for suffix, factor in zip(("X", "Y"), basis):
-                selected = rational_matmul(identity[:, cols], factor)
-                out.append(Term(f"{name}_{tag}_{suffix}", selected, selected, scale=Fraction(scale) * weight))
-    return out
+    return _structured_terms(name, identity, identity, structure, scale=scale)

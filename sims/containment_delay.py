@@ -133,8 +133,11 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
         runs = {"certified gains": run, "open loop (G1 = G2 = 0)": open_loop}
         delays = {}
         for tau2 in COMPARISON_DELAYS:
-            other, _ = scenario_from_certificate(certificate, tau2=tau2)
-            compared = simulate_containment(other, dt=None, t_end=horizon)
+            if tau2 == plant.tau2:
+                compared = run  # the certified run itself: no second simulation of the same scenario
+            else:
+                other, _ = scenario_from_certificate(certificate, tau2=tau2)
+                compared = simulate_containment(other, dt=None, t_end=horizon)
             label = f"τ2 = {tau2}" + (" (certified)" if tau2 == plant.tau2 else " (not certified)")
             delays[label] = compared
             metrics.setdefault("tau2_comparison", {})[str(tau2)] = containment_metrics(compared)

@@ -28,6 +28,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from lmi_design.certificate import Certificate
+from lmi_design.designs._common import check_keys, largest_accepted
 from lmi_design.conditions import ConditionSet, MatrixCondition, Term
 from lmi_design.containment import ContainmentPlant, closed_loop
 from lmi_design.containment_synthesis import gain_step_conditions, nominal_gains
@@ -71,15 +72,6 @@ _SECTIONS = {
 }
 _REQUIRED = {"system": ("A", "B", "C", "D"), "uncertainty": ("E", "F1", "F2"), "delays": ("tau1", "tau2"),
              "network": ("followers", "leaders", "edges")}
-
-
-def _check_keys(config: Any, allowed: set[str], where: str) -> None:
-    if not isinstance(config, Mapping):
-        raise SpecError(where or "config", f"expected a table, got {type(config).__name__}")
-    unknown = sorted(set(config) - allowed)
-    if unknown:
-        raise SpecError(f"{where}.{unknown[0]}" if where else unknown[0],
-                        f"unknown key; expected one of {', '.join(sorted(allowed))}")
 
 
 def _number(value: Any, field: str, *, low: float = -math.inf, strict: bool = False) -> float:
@@ -231,10 +223,10 @@ class ContainmentDelaySpec:
     @classmethod
     def from_dict(cls, config: Mapping[str, Any]) -> "ContainmentDelaySpec":
         """Build from a config mapping (the TOML file's tables); errors name the field."""
-        _check_keys(config, set(_SECTIONS), "")
+        check_keys(config, set(_SECTIONS), "")
         for section, keys in _SECTIONS.items():
             if section in config:
-                _check_keys(config[section], keys, section)
+                check_keys(config[section], keys, section)
         for section, keys in _REQUIRED.items():
             if section not in config:
                 raise SpecError(section, f"missing table; expected [{section}] with {', '.join(keys)}")
@@ -578,31 +570,8 @@ def max_delay(spec: ContainmentDelaySpec, *, solver: str | None = None, rel_tol:
         say(f"τ2 = {tau2:.5g} certified")
         return certificate
 
-    tau2 = spec.plant.tau2
-    best = attempt(tau2)
-    low, high = (tau2, None) if best else (None, tau2)
-    while best and high is None and tau2 < 100:
-        tau2 *= 2
-        certificate = attempt(tau2)
-        if certificate:
-            low, best = tau2, certificate
-        else:
-            high = tau2
-    while low is None and tau2 > 1e-4:
-        tau2 /= 2
-        certificate = attempt(tau2)
-        if certificate:
-            low, best = tau2, certificate
-        else:
-            high = tau2
-    if low is not None and high is not None:
-        while high - low > rel_tol * low:
-            middle = (low + high) / 2
-            certificate = attempt(middle)
-            if certificate:
-                low, best = middle, certificate
-            else:
-                high = middle
+    low, best, high = largest_accepted(attempt, spec.plant.tau2, rel_tol=rel_tol, upper_limit=100.0,
+                                       lower_limit=1e-4)
     return MaxDelayOutcome(low, best, high, tuple(sorted(table)))
 
 

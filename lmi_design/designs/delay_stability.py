@@ -21,6 +21,7 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from lmi_design.certificate import Certificate
+from lmi_design.designs._common import check_keys, largest_accepted
 from lmi_design.lkf import DelaySystem, InputBound, LKFChoice, NormBoundedUncertainty, build_lkf_conditions
 from lmi_design.registry import Claim, DesignEntry, Rebuilt
 from lmi_design.solve import DEFAULT_SOLVER, SOLVERS, solve_conditions
@@ -51,15 +52,6 @@ _SECTIONS = {
     "input": {"Bw", "G0", "G_delayed"},
     "solver": {"name"},
 }
-
-
-def _check_keys(config: Mapping[str, Any], allowed: set[str], where: str) -> None:
-    if not isinstance(config, Mapping):
-        raise SpecError(where, f"expected a table, got {type(config).__name__}")
-    unknown = sorted(set(config) - allowed)
-    if unknown:
-        raise SpecError(f"{where}.{unknown[0]}" if where else unknown[0],
-                        f"unknown key; expected one of {', '.join(sorted(allowed))}")
 
 
 def _matrix_list(value: Any, field: str) -> list:
@@ -98,10 +90,10 @@ class DelayStabilitySpec:
     @classmethod
     def from_dict(cls, config: Mapping[str, Any]) -> "DelayStabilitySpec":
         """Build from a config mapping (the TOML file's tables); errors name the field."""
-        _check_keys(config, set(_SECTIONS), "")
+        check_keys(config, set(_SECTIONS), "")
         for section, keys in _SECTIONS.items():
             if section in config:
-                _check_keys(config[section], keys, section)
+                check_keys(config[section], keys, section)
         if "system" not in config:
             raise SpecError("system", "missing table; expected [system] with A, Ad, h")
         system_cfg = config["system"]
@@ -331,33 +323,8 @@ def max_delay(
         report(f"{spec.lkf.label}: h = {scale:.6g} {'certified' if certificate else 'refused'}")
         return certificate
 
-    scale = max(spec.system.delays)
-    best = attempt(scale)
-    low, high, best_scale = (scale, None, scale) if best else (None, scale, None)
-    if best:
-        while high is None and scale < upper_limit:
-            scale = min(2 * scale, upper_limit)
-            certificate = attempt(scale)
-            if certificate:
-                low, best, best_scale = scale, certificate, scale
-            else:
-                high = scale
-    else:
-        while low is None and scale > 1e-6:
-            scale /= 2
-            certificate = attempt(scale)
-            if certificate:
-                low, best, best_scale = scale, certificate, scale
-            else:
-                high = scale
-    if low is not None and high is not None:
-        while (high - low) > rel_tol * low:
-            middle = (low + high) / 2
-            certificate = attempt(middle)
-            if certificate:
-                low, best, best_scale = middle, certificate, middle
-            else:
-                high = middle
+    best_scale, best, high = largest_accepted(attempt, max(spec.system.delays), rel_tol=rel_tol,
+                                              upper_limit=upper_limit, lower_limit=1e-6)
     return MaxDelayResult(spec.lkf, best_scale, best, high, evaluations, _exact_margin(spec.system))
 
 

@@ -12,7 +12,7 @@ import tomllib
 import numpy as np
 import pytest
 
-from lmi_design.certificate import Certificate, read_certificate, write_certificate
+from lmi_design.certificate import Certificate, read_certificate
 from lmi_design.cli import main
 from lmi_design.conditions import evaluate_float
 from lmi_design.containment import closed_loop
@@ -29,7 +29,7 @@ from lmi_design.lkf import (
 from lmi_design.registry import example_text
 from lmi_design.solve import solve_conditions
 from lmi_design.verify import verify
-from stability.errors import InfeasibleError, SpecError
+from stability.errors import InfeasibleError
 
 PRINTED_G1 = [[0.0194, 0.0383]]
 PRINTED_G2 = [[-0.0768], [0.3482]]

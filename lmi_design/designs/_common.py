@@ -1,0 +1,63 @@
+"""Pieces shared by the design modules: config-key checks and the largest-accepted-value search."""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Mapping, TypeVar
+
+from stability.errors import SpecError
+
+__all__ = ["check_keys", "largest_accepted"]
+
+T = TypeVar("T")
+
+
+def check_keys(config: Any, allowed: set[str], where: str) -> None:
+    """Reject a non-table or an unknown key; the error names ``where.key`` (``key`` at the top level)."""
+    if not isinstance(config, Mapping):
+        raise SpecError(where or "config", f"expected a table, got {type(config).__name__}")
+    unknown = sorted(set(config) - allowed)
+    if unknown:
+        raise SpecError(f"{where}.{unknown[0]}" if where else unknown[0],
+                        f"unknown key; expected one of {', '.join(sorted(allowed))}")
+
+
+def largest_accepted(
+    attempt: Callable[[float], T | None], start: float, *, rel_tol: float, upper_limit: float, lower_limit: float
+) -> tuple[float | None, T | None, float | None]:
+    """Largest ``s`` with ``attempt(s) is not None`` met by doubling / halving from ``start``, then bisection.
+
+    Returns ``(low, result at low, high)``: ``low`` the largest accepted value met (``None`` if none),
+    ``high`` the smallest refused one above it (``None`` if none below ``upper_limit``). Acceptance is
+    not assumed monotone; the answer is the largest accepted value the search met.
+
+    Examples
+    --------
+    >>> largest_accepted(lambda s: s if s <= 3.0 else None, 1.0, rel_tol=1e-3, upper_limit=100, lower_limit=1e-6)
+    (3.0, 3.0, 3.001953125)
+    """
+    scale = start
+    best = attempt(scale)
+    low, high = (scale, None) if best is not None else (None, scale)
+    while low is not None and high is None and scale < upper_limit:
+        scale = min(2 * scale, upper_limit)
+        result = attempt(scale)
+        if result is not None:
+            low, best = scale, result
+        else:
+            high = scale
+    while low is None and scale > lower_limit:
+        scale /= 2
+        result = attempt(scale)
+        if result is not None:
+            low, best = scale, result
+        else:
+            high = scale
+    if low is not None and high is not None:
+        while high - low > rel_tol * low:
+            middle = (low + high) / 2
+            result = attempt(middle)
+            if result is not None:
+                low, best = middle, result
+            else:
+                high = middle
+    return low, best, high
