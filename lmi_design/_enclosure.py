@@ -87,6 +87,8 @@ def _gamma(k: int) -> Fraction:
 
 def _round_entries(exact: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     """``(fl(F), e)`` with ``e >= |F − fl(F)|`` entrywise (``None`` if exact)."""
+    if exact.dtype != object:  # float64 factors are their own exact values
+        return np.array(exact, dtype=np.float64), None
     flat = exact.ravel()
     out = np.empty(flat.size)
     err = None
@@ -109,8 +111,9 @@ class _TermData:
     __slots__ = ("Lf", "Rf", "eL", "eR", "cf", "ec", "aL", "aR", "bL", "bR", "rowR")
 
     def __init__(self, term: Any) -> None:
-        self.Lf, self.eL = _round_entries(term.left)
-        self.Rf, self.eR = _round_entries(term.right)
+        stored_left, stored_right = term.stored_factors()
+        self.Lf, self.eL = _round_entries(stored_left)
+        self.Rf, self.eR = _round_entries(stored_right)
         c = Fraction(term.scale)
         self.cf = rat.nearest(c)
         self.ec = abs(c - Fraction(self.cf)) if math.isfinite(self.cf) else None

@@ -99,7 +99,36 @@ class Variable:
         return array
 
 
-@dataclass(frozen=True, eq=False)
+def _factor(value: object) -> np.ndarray:
+    """A read-only float64 or exact (Fraction object) 2-D array, whichever ``value`` is."""
+    array = np.asarray(value)
+    if array.dtype == object:
+        # The LKF builder hands over Fraction arrays already: checking is much cheaper than rebuilding.
+        if not all(type(entry) is Fraction for entry in array.ravel()):
+            array = as_rational(array)
+        elif array.flags.writeable:
+            array = array.copy()
+    else:
+        array = np.array(value, dtype=np.float64)
+        if not np.all(np.isfinite(array)):
+            raise ValueError("expected finite factor entries, found NaN or inf")
+    if array.ndim == 0:
+        array = array.reshape(1, 1)
+    array.setflags(write=False)
+    return array
+
+
+def _factors_equal(left: np.ndarray, right: np.ndarray) -> bool:
+    if left.shape != right.shape:
+        return False
+    if left is right:
+        return True
+    if left.dtype != object and right.dtype != object:
+        return bool(np.array_equal(left, right))  # equal floats are equal rationals
+    # Fraction == float compares exact values, so mixed arrays compare exactly too
+    return bool(np.all(left == right))
+
+
 class Term:
     """One term ``He(L X Rᵀ)`` (or ``L X Lᵀ``) of a condition.
 
@@ -108,38 +137,88 @@ class Term:
     variable : str or None
         Variable name; ``None`` for a constant term ``L Rᵀ``.
     left, right : array_like
-        Exact factors (converted with :func:`fractions.Fraction`); ``left`` is
-        ``size × r`` and ``right`` is ``size × c`` for an ``r × c`` variable.
-        For a scalar variable they may have any common width.
+        Exact factors: a float64 array stands for the exact binary value of each entry, an object
+        array of :class:`fractions.Fraction` (or ints) for itself.  ``left`` is ``size × r`` and
+        ``right`` is ``size × c`` for an ``r × c`` variable.  For a scalar variable they may have any
+        common width.
     hermitian : bool
         Add the transpose (``He``).  Without it ``left`` must equal ``right``.
     scale : Fraction or int
         Exact scalar factor ``c`` of the term, ``c·L X Rᵀ``; it carries the
         sign of terms such as ``−x(t−h)ᵀ S x(t−h)``.
+
+    Notes
+    -----
+    The attributes ``left`` and ``right`` are the exact :class:`~fractions.Fraction` matrices. They
+    are converted on first use and cached: a solver only needs :meth:`float_factors`, and the
+    conversion of float factors to rationals was most of the time of building a large LMI that is
+    solved several times (alternating synthesis) but verified once.
+
+    Examples
+    --------
+    >>> term = Term("P", [[1.0, 0.0]], [[0.5, 0.0]], hermitian=True)
+    >>> term.left
+    array([[Fraction(1, 1), Fraction(0, 1)]], dtype=object)
+    >>> term.float_factors()[1]
+    array([[0.5, 0. ]])
     """
 
-    variable: str | None
-    left: np.ndarray
-    right: np.ndarray
-    hermitian: bool = False
-    scale: Fraction = Fraction(1)
+    __slots__ = ("variable", "hermitian", "scale", "_left", "_right", "_exact", "_left_float", "_right_float",
+                 "__weakref__")
 
-    def __post_init__(self) -> None:
-        left = as_rational(self.left)
-        right = as_rational(self.right)
-        object.__setattr__(self, "left", left)
-        object.__setattr__(self, "right", right)
-        object.__setattr__(self, "scale", Fraction(self.scale))
-        # float64 copies for the solver side, computed once (rounded, never used in proofs)
-        object.__setattr__(self, "_left_float", to_float(left) * float(self.scale))
-        object.__setattr__(self, "_right_float", to_float(right))
-        if left.ndim != 2 or right.ndim != 2 or left.shape[0] != right.shape[0]:
-            raise ValueError(f"term on {self.variable}: factor shapes {left.shape} and {right.shape} do not match")
-        if not self.hermitian and (left.shape != right.shape or not np.all(left == right)):
+    def __init__(self, variable: str | None, left: object, right: object, hermitian: bool = False,
+                 scale: Fraction | int = Fraction(1)) -> None:
+        left_array, right_array = _factor(left), _factor(right)
+        set_attribute = object.__setattr__
+        set_attribute(self, "variable", variable)
+        set_attribute(self, "hermitian", bool(hermitian))
+        set_attribute(self, "scale", Fraction(scale))
+        set_attribute(self, "_left", left_array)
+        set_attribute(self, "_right", right_array)
+        set_attribute(self, "_exact", None)
+        if left_array.ndim != 2 or right_array.ndim != 2 or left_array.shape[0] != right_array.shape[0]:
             raise ValueError(
-                f"term on {self.variable}: without He the term L X Rᵀ is symmetric only for L = R; "
+                f"term on {variable}: factor shapes {left_array.shape} and {right_array.shape} do not match")
+        if not self.hermitian and not _factors_equal(left_array, right_array):
+            raise ValueError(
+                f"term on {variable}: without He the term L X Rᵀ is symmetric only for L = R; "
                 "pass hermitian=True or equal factors"
             )
+        # float64 copies for the solver side, computed once (rounded, never used in proofs)
+        left_float = left_array if left_array.dtype != object else to_float(left_array)
+        set_attribute(self, "_left_float", left_float * float(self.scale) if self.scale != 1 else left_float)
+        set_attribute(self, "_right_float", right_array if right_array.dtype != object else to_float(right_array))
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"Term is immutable: cannot set {name!r}")
+
+    def __repr__(self) -> str:
+        return (f"Term({self.variable!r}, left {self._left.shape}, right {self._right.shape}, "
+                f"hermitian={self.hermitian}, scale={self.scale})")
+
+    def _exact_factors(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._exact is None:
+            object.__setattr__(self, "_exact", (as_rational(self._left), as_rational(self._right)))
+        return self._exact
+
+    @property
+    def left(self) -> np.ndarray:
+        """``L`` as an exact Fraction matrix."""
+        return self._exact_factors()[0]
+
+    @property
+    def right(self) -> np.ndarray:
+        """``R`` as an exact Fraction matrix."""
+        return self._exact_factors()[1]
+
+    @property
+    def shape(self) -> tuple[tuple[int, int], tuple[int, int]]:
+        """Shapes of ``(L, R)`` (without converting them)."""
+        return self._left.shape, self._right.shape
+
+    def stored_factors(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(L, R)`` as given: float64 arrays (exact binary values) or Fraction arrays, unconverted."""
+        return self._left, self._right
 
     def float_factors(self) -> tuple[np.ndarray, np.ndarray]:
         """``(c·L, R)`` rounded to float64, for solvers and diagnostics (never for proofs)."""
@@ -174,9 +253,9 @@ class MatrixCondition:
         if self.sense not in ("negative", "positive"):
             raise ValueError(f"condition {self.name}: sense must be negative or positive, got {self.sense!r}")
         for term in self.terms:
-            if term.left.shape[0] != self.size:
+            if term.shape[0][0] != self.size:
                 raise ValueError(
-                    f"condition {self.name}: expected terms with {self.size} rows, got {term.left.shape[0]}"
+                    f"condition {self.name}: expected terms with {self.size} rows, got {term.shape[0][0]}"
                 )
 
 
@@ -201,11 +280,11 @@ class ConditionSet:
                     raise ValueError(f"condition {condition.name}: unknown variable {term.variable!r}")
                 variable = known[term.variable]
                 if variable.kind != "scalar" and (
-                    term.left.shape[1] != variable.rows or term.right.shape[1] != variable.cols
+                    term.shape[0][1] != variable.rows or term.shape[1][1] != variable.cols
                 ):
                     raise ValueError(
                         f"condition {condition.name}: {term.variable} is {variable.rows}×{variable.cols}, "
-                        f"factors have widths {term.left.shape[1]} and {term.right.shape[1]}"
+                        f"factors have widths {term.shape[0][1]} and {term.shape[1][1]}"
                     )
                 if not term.hermitian and variable.kind == "full":
                     raise ValueError(f"condition {condition.name}: a full variable needs a He term")

@@ -23,9 +23,11 @@ g on the leaders, which does not (docs/reconstruction/zhou2025.md) and is treate
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
+from lmi_design._exact import as_rational, rational_identity, rational_zeros
 from lmi_design.lkf import DelaySystem, InputBound, NormBoundedUncertainty, real_matrix
 from stability.errors import DimensionError, SpecError
 from stability.network import Network
@@ -145,40 +147,46 @@ def closed_loop(
         If ``G1`` is not m×n or ``G2`` not n×q.
     """
     n, m, q, M = plant.n, plant.m, plant.q, plant.M
-    G1 = real_matrix("gains.G1", G1, rows=m, cols=n)
-    G2 = real_matrix("gains.G2", G2, rows=n, cols=q)
-    L11 = plant.network.L11
-    L3 = plant.network.follower_laplacian
-    I_M = np.eye(M)
-    BG1, G2C = plant.B @ G1, G2 @ plant.C
-    zero = np.zeros((M * n, M * n))
+    real_matrix("gains.G1", G1, rows=m, cols=n)  # validation (shape, finite), naming the field
+    real_matrix("gains.G2", G2, rows=n, cols=q)
+    if multiplier not in ("diagonal", "full", "scalar"):
+        raise SpecError("design.multiplier", f"expected 'diagonal', 'full' or 'scalar', got {multiplier!r}")
+    # Exact arithmetic throughout: products such as 3·G1[i, j] or F2·G1 are not float64 numbers, and
+    # the certificate must prove the closed loop of the stored gains, not of a rounding of it.
+    exact = {name: as_rational(np.asarray(value, dtype=np.float64)) for name, value in (
+        ("A", plant.A), ("B", plant.B), ("C", plant.C), ("D", plant.D), ("E", plant.E), ("F1", plant.F1),
+        ("F2", plant.F2), ("G1", G1), ("G2", G2), ("L11", plant.network.L11), ("L3", plant.network.follower_laplacian))}
+    A, B, C, D, E, F1, F2 = (exact[k] for k in ("A", "B", "C", "D", "E", "F1", "F2"))
+    L11, L3 = exact["L11"], exact["L3"]
+    G1, G2 = exact["G1"].reshape(m, n), exact["G2"].reshape(n, q)
+    I_M = rational_identity(M)
+    BG1, G2C, F2G1 = B.dot(G1), G2.dot(C), F2.dot(G1)
+    L11_sq, L3_L11 = L11.dot(L11), L3.dot(L11)
+    zero = rational_zeros(M * n, M * n)
     A0 = np.block([
-        [np.kron(I_M, plant.A) + np.kron(L11, BG1), -np.kron(I_M, BG1)],
-        [np.kron(L11 @ L11, BG1) + np.kron(L11, G2C), np.kron(I_M, plant.A - G2C) - np.kron(L11, BG1)],
+        [np.kron(I_M, A) + np.kron(L11, BG1), -np.kron(I_M, BG1)],
+        [np.kron(L11_sq, BG1) + np.kron(L11, G2C), np.kron(I_M, A - G2C) - np.kron(L11, BG1)],
     ])
     A_tau2 = np.block([
         [zero, zero],
-        [-(np.kron(L3 @ L11, BG1) + np.kron(L11, G2C)), np.kron(L3, BG1)],
+        [-(np.kron(L3_L11, BG1) + np.kron(L11, G2C)), np.kron(L3, BG1)],
     ])
-    A_tau1 = np.zeros_like(A0)
-    F2G1 = plant.F2 @ G1
-    p = plant.E.shape[1]
-    zero_F = np.zeros((M * p, M * n))
+    A_tau1 = rational_zeros(2 * M * n, 2 * M * n)
+    p = E.shape[1]
+    zero_F = rational_zeros(M * p, M * n)
     F0 = np.block([
-        [np.kron(I_M, plant.F1) + np.kron(L11, F2G1), -np.kron(I_M, F2G1)],
-        [np.kron(L11 @ L11, F2G1), np.kron(I_M, plant.F1) - np.kron(L11, F2G1)],
+        [np.kron(I_M, F1) + np.kron(L11, F2G1), -np.kron(I_M, F2G1)],
+        [np.kron(L11_sq, F2G1), np.kron(I_M, F1) - np.kron(L11, F2G1)],
     ])
-    F_tau2 = np.block([[zero_F, zero_F], [-np.kron(L3 @ L11, F2G1), np.kron(L3, F2G1)]])
-    E_big = np.kron(np.eye(2 * M), plant.E)
+    F_tau2 = np.block([[zero_F, zero_F], [-np.kron(L3_L11, F2G1), np.kron(L3, F2G1)]])
+    E_big = np.kron(rational_identity(2 * M), E)
     # one H(t) for every agent and both error blocks: H_big = I_{2M} ⊗ H (repeated block)
-    if multiplier not in ("diagonal", "full", "scalar"):
-        raise SpecError("design.multiplier", f"expected 'diagonal', 'full' or 'scalar', got {multiplier!r}")
-    uncertainty = NormBoundedUncertainty(E_big, F0, (F_tau2, np.zeros_like(F0)),
+    uncertainty = NormBoundedUncertainty(E_big, F0, (F_tau2, rational_zeros(*F0.shape)),
                                          repeated=1 if multiplier == "scalar" else 2 * M,
                                          multiplier="full" if multiplier == "scalar" else multiplier)
-    Bw = np.vstack([np.kron(I_M, plant.D), np.kron(L11, plant.D)])
-    G_tau1 = np.hstack([plant.lipschitz * np.eye(M * n), np.zeros((M * n, M * n))])
-    zero_G = np.zeros_like(G_tau1)
+    Bw = np.vstack([np.kron(I_M, D), np.kron(L11, D)])
+    G_tau1 = np.hstack([Fraction(plant.lipschitz) * rational_identity(M * n), rational_zeros(M * n, M * n)])
+    zero_G = rational_zeros(*G_tau1.shape)
     input_bound = InputBound(Bw, zero_G, (zero_G, G_tau1))
     return DelaySystem(A0, (A_tau2, A_tau1), (plant.tau2, plant.tau1), uncertainty, input_bound,
                        Bw if jensen_gap else None)

@@ -24,7 +24,7 @@ matrix the solver saw.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from typing import Literal, Sequence
 
@@ -38,6 +38,7 @@ __all__ = [
     "NormBoundedUncertainty",
     "InputBound",
     "DelaySystem",
+    "system_matrix",
     "LKFChoice",
     "BlockStructure",
     "build_lkf_conditions",
@@ -67,6 +68,37 @@ def real_matrix(field: str, value: object, *, rows: int | None = None, cols: int
         raise DimensionError(field, f"expected {cols} columns, got shape {array.shape}")
     if not np.all(np.isfinite(array)):
         raise SpecError(field, "expected finite entries, found NaN or inf")
+    array.setflags(write=False)
+    return array
+
+
+def system_matrix(field: str, value: object, *, rows: int | None = None, cols: int | None = None) -> np.ndarray:
+    """Like :func:`real_matrix`, but an object array of exact rationals stays exact.
+
+    The LKF conditions are built from these matrices in exact arithmetic, so a closed loop computed
+    from gains in :class:`~fractions.Fraction` arithmetic (products such as ``3·fl(g)`` are not
+    floats) is certified as it is, not at its float64 rounding.
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> system_matrix("A", np.array([[Fraction(1, 3)]], dtype=object))
+    array([[Fraction(1, 3)]], dtype=object)
+    >>> system_matrix("A", [[0.5]])
+    array([[0.5]])
+    """
+    if not (isinstance(value, np.ndarray) and value.dtype == object):
+        return real_matrix(field, value, rows=rows, cols=cols)
+    try:
+        array = as_rational(value)
+    except (TypeError, ValueError) as exc:
+        raise SpecError(field, f"expected exact rational entries, got {value!r}") from exc
+    if array.ndim != 2:
+        raise DimensionError(field, f"expected a 2-D matrix, got an array of shape {array.shape}")
+    if rows is not None and array.shape[0] != rows:
+        raise DimensionError(field, f"expected {rows} rows, got shape {array.shape}")
+    if cols is not None and array.shape[1] != cols:
+        raise DimensionError(field, f"expected {cols} columns, got shape {array.shape}")
     array.setflags(write=False)
     return array
 
@@ -102,8 +134,8 @@ class NormBoundedUncertainty:
             raise SpecError("uncertainty.repeated", f"expected an integer ≥ 1, got {self.repeated!r}")
         if self.multiplier not in ("full", "diagonal"):
             raise SpecError("uncertainty.multiplier", f"expected 'full' or 'diagonal', got {self.multiplier!r}")
-        object.__setattr__(self, "E", real_matrix("uncertainty.E", self.E))
-        object.__setattr__(self, "F0", real_matrix("uncertainty.F0", self.F0))
+        object.__setattr__(self, "E", system_matrix("uncertainty.E", self.E))
+        object.__setattr__(self, "F0", system_matrix("uncertainty.F0", self.F0))
         if self.E.shape[1] % self.repeated:
             raise DimensionError(
                 "uncertainty.repeated", f"E has {self.E.shape[1]} columns, not a multiple of repeated = {self.repeated}"
@@ -112,7 +144,7 @@ class NormBoundedUncertainty:
             self,
             "F_delayed",
             tuple(
-                real_matrix(f"uncertainty.F_delayed[{i}]", f, rows=self.F0.shape[0], cols=self.F0.shape[1])
+                system_matrix(f"uncertainty.F_delayed[{i}]", f, rows=self.F0.shape[0], cols=self.F0.shape[1])
                 for i, f in enumerate(self.F_delayed)
             ),
         )
@@ -131,13 +163,13 @@ class InputBound:
     G_delayed: tuple[np.ndarray, ...] = ()
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "Bw", real_matrix("input.Bw", self.Bw))
-        object.__setattr__(self, "G0", real_matrix("input.G0", self.G0))
+        object.__setattr__(self, "Bw", system_matrix("input.Bw", self.Bw))
+        object.__setattr__(self, "G0", system_matrix("input.G0", self.G0))
         object.__setattr__(
             self,
             "G_delayed",
             tuple(
-                real_matrix(f"input.G_delayed[{i}]", g, rows=self.G0.shape[0], cols=self.G0.shape[1])
+                system_matrix(f"input.G_delayed[{i}]", g, rows=self.G0.shape[0], cols=self.G0.shape[1])
                 for i, g in enumerate(self.G_delayed)
             ),
         )
@@ -177,12 +209,12 @@ class DelaySystem:
     disturbance: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        A0 = real_matrix("system.A", self.A0)
+        A0 = system_matrix("system.A", self.A0)
         n = A0.shape[0]
         if A0.shape != (n, n):
             raise DimensionError("system.A", f"expected a square matrix, got shape {A0.shape}")
         object.__setattr__(self, "A0", A0)
-        delayed = tuple(real_matrix(f"system.Ad[{i}]", a, rows=n, cols=n) for i, a in enumerate(self.A_delayed))
+        delayed = tuple(system_matrix(f"system.Ad[{i}]", a, rows=n, cols=n) for i, a in enumerate(self.A_delayed))
         if not delayed:
             raise SpecError("system.Ad", "expected at least one delayed matrix, got none")
         object.__setattr__(self, "A_delayed", delayed)
@@ -215,7 +247,7 @@ class DelaySystem:
             if bound.G_delayed and len(bound.G_delayed) != len(delayed):
                 raise DimensionError("input.G_delayed", f"expected {len(delayed)} matrices, got {len(bound.G_delayed)}")
         if self.disturbance is not None:
-            object.__setattr__(self, "disturbance", real_matrix("disturbance.Bd", self.disturbance, rows=n))
+            object.__setattr__(self, "disturbance", system_matrix("disturbance.Bd", self.disturbance, rows=n))
 
     @property
     def n(self) -> int:
@@ -226,6 +258,22 @@ class DelaySystem:
     def n_delays(self) -> int:
         """Number of delays."""
         return len(self.delays)
+
+    def to_float(self) -> "DelaySystem":
+        """The same system with float64 matrices (exact entries rounded to nearest), for simulation
+        and plots; certificates are built from the exact system itself."""
+
+        def rounded(matrix: np.ndarray) -> np.ndarray:
+            return np.asarray(matrix, dtype=np.float64)
+
+        uncertainty, bound = self.uncertainty, self.input_bound
+        if uncertainty is not None:
+            uncertainty = replace(uncertainty, E=rounded(uncertainty.E), F0=rounded(uncertainty.F0),
+                                  F_delayed=tuple(map(rounded, uncertainty.F_delayed)))
+        if bound is not None:
+            bound = replace(bound, Bw=rounded(bound.Bw), G0=rounded(bound.G0), G_delayed=tuple(map(rounded, bound.G_delayed)))
+        return replace(self, A0=rounded(self.A0), A_delayed=tuple(map(rounded, self.A_delayed)), uncertainty=uncertainty,
+                       input_bound=bound, disturbance=None if self.disturbance is None else rounded(self.disturbance))
 
     def with_delays(self, delays: Sequence[float]) -> "DelaySystem":
         """The same system with other delays."""

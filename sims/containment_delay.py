@@ -6,7 +6,9 @@ certificate's statement against the simulation (``bound_check`` in the metrics):
 hull deviation must stay below ``transient_gain·e^{−αt}‖β(0)‖ + radius_per_leader_spread·Δ_max``
 with ``Δ_max`` the largest leader spread seen. It also runs the open loop (``G1 = G2 = 0``) and the
 certificate's gains at ``τ2 ∈ {0.1, 0.35, 0.75}`` (not certified there unless they equal the
-certificate's τ2) for the comparison figure of zhou2025 Fig. 5.
+certificate's τ2) for the comparison figure of zhou2025 Fig. 5, and the linear part of the closed loop
+(``H ≡ 0``, ``g ≡ 0``) along which the certificate's functional ``V`` must be non-increasing
+(``lyapunov_check``, :mod:`sims.containment_lyapunov`).
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from sims.containment_plots import (
     plot_observer_error,
     plot_snapshots,
 )
+from sims.containment_lyapunov import linear_part, lyapunov_trace, plot_lyapunov
 from sims.record import write_run
 from stability.errors import SpecError
 
@@ -36,6 +39,9 @@ __all__ = ["ContainmentResult", "simulate_certificate", "scenario_from_certifica
 
 DESIGN_NAME = "containment-delay"
 COMPARISON_DELAYS = (0.1, 0.35, 0.75)
+# V along the run is computed by the trapezoid rule and second-order differences: a relative rise per
+# step below this is quadrature error, not an increase (measured rises are ≤ −1e-10 on both examples).
+_QUADRATURE_TOLERANCE = 1e-8
 
 
 @dataclass(frozen=True)
@@ -105,7 +111,9 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     t_end : float, optional
         Override ``problem.simulation.t_end``.
     comparisons : bool
-        Also simulate the open loop and the τ2 comparison (extra runs, figures ``tau2_comparison.png``).
+        Also simulate the open loop, the τ2 comparison and the linear part (extra runs; figures
+        ``open_loop.png``, ``tau2_comparison.png``, ``lyapunov.png``; metrics ``open_loop``,
+        ``tau2_comparison``, ``lyapunov_check``).
 
     Returns
     -------
@@ -141,6 +149,17 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
             label = f"τ2 = {tau2}" + (" (certified)" if tau2 == plant.tau2 else " (not certified)")
             delays[label] = compared
             metrics.setdefault("tau2_comparison", {})[str(tau2)] = containment_metrics(compared)
+        linear = simulate_containment(linear_part(scenario), dt=setup["dt"], t_end=horizon)
+        trace = lyapunov_trace(certificate, linear)
+        metrics["lyapunov_check"] = {
+            "holds": bool(trace.largest_increase() <= _QUADRATURE_TOLERANCE),
+            "largest_relative_increase": trace.largest_increase(),
+            "largest_relative_increase_weighted": trace.largest_weighted_increase(),
+            "V_initial": float(trace.value[0]), "V_final": float(trace.value[-1]),
+            "meaning": "max over steps of (V(t+dt) − V(t))/V(0) along the linear part (H ≡ 0, g ≡ 0); "
+                       f"≤ {_QUADRATURE_TOLERANCE:g} (quadrature) required: Φ ≺ 0 proves V̇ ≤ −2αV there",
+        }
+        figures["lyapunov.png"] = lambda path: plot_lyapunov(trace, path)
         figures["open_loop.png"] = lambda path: plot_hull_comparison(runs, path)
         figures["tau2_comparison.png"] = lambda path: plot_hull_comparison(delays, path)
     paths: tuple[Path, ...] = ()

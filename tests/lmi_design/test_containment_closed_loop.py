@@ -3,8 +3,12 @@
 * β' = (e, φ̃) from closed_loop() — nominal part, uncertainty blocks and Lipschitz input — gives the
   same derivative as the agents (1) with the protocol (2) of zhou2025, computed agent by agent;
 * block-structured Lyapunov matrices: K identical decoupled copies certify exactly what one copy does;
-* the repeated-block multiplier contains the scalar one.
+* the repeated-block multiplier contains the scalar one;
+* the coefficients are exact: a product such as 3·2·G1[0, 0] is not a float64, and the certified
+  closed loop is that of the stored gains, not of a float rounding of it.
 """
+
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -52,7 +56,7 @@ def test_closed_loop_matches_agents_and_protocol(seed: int, zhou2025_network) ->
     eps_of = lambda s: np.kron(L11, np.eye(n)) @ e_of(s)
     direct = np.concatenate([e_of(x_dot), eps_of(x_dot) - phi_dot.ravel()])
 
-    system = closed_loop(plant, G1, G2, multiplier="full")
+    system = closed_loop(plant, G1, G2, multiplier="full").to_float()
     H_big = np.kron(np.eye(2 * M), H)
     unc = system.uncertainty
     A0 = system.A0 + unc.E @ H_big @ unc.F0
@@ -67,6 +71,20 @@ def test_closed_loop_matches_agents_and_protocol(seed: int, zhou2025_network) ->
     G_tau1 = system.input_bound.G_delayed[1]
     beta1 = np.concatenate([e_of(x1), np.zeros(M * n)])
     assert np.linalg.norm(w) <= np.linalg.norm(G_tau1 @ beta1) + 1e-12
+
+
+def test_closed_loop_coefficients_are_exact(zhou2025_network) -> None:
+    plant = _plant(zhou2025_network)
+    g = 0.1  # 3·2·0.1 and 0.05·0.1 both round in float64
+    system = closed_loop(plant, [[g, 0.0]], [[0.0], [0.0]])
+    degree = Fraction(plant.network.L11[1, 1])  # follower 2 hears followers 1, 7 and leader 10
+    assert degree == 3
+    # row 2·1 + 1 (second state of follower 2), column 2·1 (first state): A + L11_22 · (B G1)[1, 0]
+    entry = system.A0[3, 2]
+    assert entry == Fraction(plant.A[1, 0]) + degree * 2 * Fraction(g)
+    assert entry != Fraction(float(plant.A[1, 0]) + 3.0 * (2.0 * g))
+    assert system.uncertainty.F0[0, 0] == Fraction(0.05) + Fraction(plant.network.L11[0, 0]) * Fraction(0.05) * Fraction(g)
+    assert system.A0.dtype == object and system.to_float().A0.dtype == np.float64
 
 
 def test_structured_lkf_on_identical_copies_matches_one_copy() -> None:

@@ -72,7 +72,7 @@ def test_paper_form_cannot_certify_an_oscillator_with_B_e2(zhou2025_network) -> 
     for _ in range(3):
         G1, G2 = rng.standard_normal((1, 2)), rng.standard_normal((2, 1))
         system = closed_loop(spec.plant, G1, G2)
-        A_sum = system.A0 + sum(system.A_delayed)
+        A_sum = system.to_float().A0 + sum(system.to_float().A_delayed)
         P = lyapunov_matrix({"P_P1_X": [[1.3]], "P_P1_Y": [[0.4]]}, "P", system.n, structure=structure)
         assert abs((P @ A_sum + A_sum.T @ P)[0, 0]) < 1e-12
         conditions = build_lkf_conditions(system, LKFChoice("jensen", decay=0.02), structure=structure)
@@ -85,7 +85,7 @@ def test_gain_factors_reproduce_the_closed_loop() -> None:
     rng = np.random.default_rng(2)
     G1, G2 = rng.standard_normal((1, 2)), rng.standard_normal((2, 1))
     zero = closed_loop(plant, np.zeros((1, 2)), np.zeros((2, 1)))
-    full = closed_loop(plant, G1, G2)
+    full = closed_loop(plant, G1, G2).to_float()
     layout = _Layout(zero, 0)
     factors = gain_factors(plant, layout)
     xdot = np.zeros((zero.n, layout.size))
@@ -97,6 +97,7 @@ def test_gain_factors_reproduce_the_closed_loop() -> None:
             F += U @ G @ V.T
     x, h = layout.offsets[("x",)][0], layout.offsets[("xh", 0)][0]
     size = zero.n
+    zero = zero.to_float()
     assert np.allclose(xdot[:, x:x + size], full.A0 - zero.A0)
     assert np.allclose(xdot[:, h:h + size], full.A_delayed[0] - zero.A_delayed[0])
     assert np.allclose(F[:, x:x + size], full.uncertainty.F0 - zero.uncertainty.F0)

@@ -199,7 +199,7 @@ def test_rhs_agrees_with_the_certificates_closed_loop(form):
     G1, G2 = rng.standard_normal((1, 2)), rng.standard_normal((2, 1))
     paper = ContainmentScenario(plant=the_plant, G1=G1, G2=G2, x0=PAPER_X0)
     nominal = ContainmentScenario(plant=the_plant, G1=G1, G2=G2, x0=PAPER_X0, observer="nominal")
-    system = closed_loop(the_plant, G1, G2)
+    system = closed_loop(the_plant, G1, G2).to_float()  # exact Fractions → float64 for the comparison
     W, L11, L3 = net.containment_weights(), net.L11, net.follower_laplacian
     e_of = lambda s: (s[:M] - W @ s[M:]).ravel()
     eps_of = lambda s: (L11 @ s[:M] + net.L12 @ s[M:]).ravel()
