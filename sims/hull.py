@@ -18,18 +18,24 @@ exact finite methods are implemented here.
     orthogonal projection of ``p`` onto the affine hull of some affinely independent subset ``S`` of
     at most ``n + 1`` vertices, with nonnegative barycentric coordinates.  Every subset's projection
     whose coordinates are ``≥ 0`` is a point of the hull, so the smallest such distance is the exact
-    distance.  The projections of all points onto one subset share one small Gram system, so the
-    cost is ``Σ_{s ≤ n+1} C(K, s)`` batched solves: fast for few vertices (zhou2025: 3 leaders in the
-    plane, 7 subsets), hopeless for many.
+    distance.  The projections of all points onto one subset share one orthonormal basis of its
+    affine hull, so the cost is ``Σ_{s ≤ n+1} C(K, s)`` batched projections: fast for few vertices
+    (zhou2025: 3 leaders in the plane, 7 subsets), hopeless for many.
 
 ``"auto"`` (the default) enumerates when there are at most :data:`ENUMERATION_LIMIT` subsets and
 runs Wolfe's algorithm point by point otherwise.
 
-Both work on coordinates centred at the vertices' mean and scaled by their radius, so the result
-is invariant to translation and scale and the tolerances below are relative.  Accuracy is that of
-rounding for well-shaped hulls; a face so thin that its Gram determinant is below ``1e-28`` of the
-product of its diagonal (relative thickness ``≲ 1e-14``) is treated as degenerate, which can cost at
-most that thickness.
+Both work on coordinates centred at the vertices' mean and scaled by their radius ``R``, so the
+result is invariant to translation and scale and the tolerances below are relative.  Both are
+backward stable whatever the shape of the hull (thin, nearly collinear, clustered or repeated
+vertices): projections go through orthonormal bases (Gram–Schmidt with reorthogonalisation for the
+batched faces, an SVD for Wolfe's corral), never through Gram inverses, which square the
+conditioning of a thin face; and Wolfe's optimality test is relative to the current distance, not
+to ``R``.  The error is then a small multiple of the rounding unit times ``R`` plus the distance
+(about ``1e-14`` of that in practice), plus the rounding of the input coordinates themselves, which
+centring exposes when they are large compared with ``R``.  A face whose vertices become affinely
+dependent if moved by less than ``1e-14·R`` is treated as degenerate and dropped; such a face lies
+within about that distance of its proper faces, so this costs at most a small multiple of that.
 """
 
 from __future__ import annotations
@@ -47,10 +53,13 @@ __all__ = ["ENUMERATION_LIMIT", "hull_distance", "hull_distances", "nearest_hull
 #: ``"auto"`` enumerates faces when ``Σ_{s ≤ n+1} C(K, s)`` is at most this.
 ENUMERATION_LIMIT = 512
 
-# Wolfe's stopping rule ‖x‖² − min_i ⟨x, q_i⟩ ≤ _WOLFE_TOL · max_i ‖q_i‖²: the rounding level of the dots.
+# Wolfe's stopping rule ‖x‖² − min_i ⟨x, q_i⟩ ≤ _WOLFE_TOL · ‖x‖ · max_i ‖q_i‖: the rounding level of
+# the dots when x is orthogonal to its face to rounding (see _affine_minimiser).
 _WOLFE_TOL = 1e-14
-# A Gram matrix whose determinant is below this fraction of its diagonal's product is singular here.
-_DEGENERATE = 1e-28
+# A face whose vertices become affinely dependent if moved by less than this (in units of the hull's
+# radius) is degenerate here: a height or singular value this small is within ~50 rounding units of
+# the noise in computing it.
+_DEGENERATE = 1e-14
 # Elements (points × vertices × dimension) handled per vectorised block, to bound the memory.
 _BLOCK = 1 << 21
 
@@ -82,22 +91,46 @@ def _method(method: str, k: int, n: int) -> str:
 
 
 def _normalise(points: np.ndarray, vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Centre at the vertices' mean and scale by their radius, per hull (leading axis)."""
+    """Centre at the vertices' mean and scale by their radius, per hull (leading axis).
+
+    Nothing is squared before scaling (squares under- or overflow beyond 1e±154).  The scale is at
+    least 1e-100 of the farthest point's offset, so that no squared scaled offset overflows: a hull
+    that much smaller than a point's offset is one point to rounding, for that point.
+    """
     centre = vertices.mean(axis=-2, keepdims=True)
-    radius = np.sqrt(((vertices - centre) ** 2).sum(axis=-1).max(axis=-1))
-    radius = np.where(radius > 0, radius, 1.0)[..., None, None]  # one vertex (or all equal): no shape to scale
-    return (points - centre) / radius, (vertices - centre) / radius, radius[..., 0, 0]
+    offsets, shifted = points - centre, vertices - centre
+    reach = np.maximum(offsets.max(axis=(-2, -1)), -offsets.min(axis=(-2, -1)))
+    spread = np.abs(shifted).max(axis=(-2, -1))
+    unit = np.where(spread > 0, spread, 1.0)[..., None, None]
+    radius = np.sqrt(((shifted / unit) ** 2).sum(axis=-1).max(axis=-1)) * unit[..., 0, 0]
+    radius = np.maximum(radius, 1e-100 * reach)
+    radius = np.where(radius > 0, radius, 1.0)[..., None, None]  # points at the one vertex: any scale
+    return offsets / radius, shifted / radius, radius[..., 0, 0]
 
 
 # --- Wolfe's minimum-norm-point algorithm ---------------------------------------------------------
 
-def _affine_minimiser(corral: np.ndarray) -> np.ndarray:
-    """Weights α (Σα = 1, any sign) of the point of least norm in the affine hull of the rows."""
-    if corral.shape[0] == 1:
-        return np.ones(1)
-    base, directions = corral[0], corral[1:] - corral[0]
-    beta = np.linalg.lstsq(directions.T, -base, rcond=None)[0]
-    return np.concatenate(([1.0 - beta.sum()], beta))
+def _affine_minimiser(corral: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """The point ``x`` of least norm in the affine hull of the rows, and its weights α (Σα = 1, any sign).
+
+    ``None`` when the rows are affinely dependent to rounding (the differences from the first row
+    have a singular value below :data:`_DEGENERATE`).  A full SVD of those differences gives ``x``
+    as the projection of the first row onto the orthogonal complement of the face, which makes ``x``
+    orthogonal to the face to rounding relative to ‖x‖.  Forming ``Σ α_i q_i`` instead leaves a
+    component of size ε·max‖q_i‖ in the face, which swamps Wolfe's test ⟨x, q_j⟩ < ‖x‖² for faces
+    thinner than ε·max‖q_i‖/‖x‖; a Gram inverse would also square the conditioning of a thin face.
+    """
+    base = corral[0]
+    r = corral.shape[0] - 1
+    if r == 0:
+        return np.ones(1), base.copy()
+    left, singular, right = np.linalg.svd((corral[1:] - base).T)  # (n, n), (min(n, r),), (r, r)
+    if singular.shape[0] < r or singular[-1] <= _DEGENERATE:  # (more than n + 1 rows: dependent)
+        return None
+    coords = left.T @ base
+    beta = -(right.T @ (coords[:r] / singular))  # base + β @ differences = x
+    x = left[:, r:] @ coords[r:]  # zero if the corral spans the space
+    return np.concatenate(([1.0 - beta.sum()], beta)), x
 
 
 def _wolfe(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -116,13 +149,19 @@ def _wolfe(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         dots = q @ x
         j = int(np.argmin(dots))
         norm2 = float(x @ x)
-        if norm2 - float(dots[j]) <= _WOLFE_TOL * scale or j in corral:
+        # ‖x − x*‖² ≤ ‖x‖² − min_j ⟨x, q_j⟩, so the test must be relative to ‖x‖, not to the hull (an
+        # absolute one accepts ‖x‖ up to √tol·max‖q_i‖); j in the corral is the rounding floor.
+        if norm2 - float(dots[j]) <= _WOLFE_TOL * math.sqrt(norm2 * scale) or j in corral:
             break
         previous = (list(corral), weights)
         corral.append(j)
         weights = np.append(weights, 0.0)
         while True:
-            alpha = _affine_minimiser(q[corral])
+            solved = _affine_minimiser(q[corral])
+            if solved is None:  # q_j (nearly) in the corral's affine hull: it offers no real descent
+                corral = []
+                break
+            alpha, x_new = solved
             if np.all(alpha > 0):
                 weights = alpha
                 break
@@ -141,11 +180,11 @@ def _wolfe(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
                 break
             weights = weights / weights.sum()
             if len(corral) == 1:
+                x_new = q[corral[0]]
                 break
         if not corral:
             corral, weights = previous
             break
-        x_new = weights @ q[corral]
         if float(x_new @ x_new) >= norm2:  # Wolfe's steps decrease ‖x‖ strictly; no decrease = rounding floor
             corral, weights = previous
             break
@@ -189,6 +228,48 @@ def nearest_hull_point(point: ArrayLike, hull_vertices: ArrayLike) -> tuple[np.n
 
 # --- vectorised face enumeration --------------------------------------------------------------------
 
+def _orthonormal_basis(directions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Orthonormal rows Q (B, r, n) and lower-triangular T (B, r, r) with ``directions = T @ Q``.
+
+    Classical Gram–Schmidt with one reorthogonalisation ("twice is enough"): Q is orthonormal and
+    T @ Q reproduces the directions to rounding however thin the face, so the projections below are
+    backward stable (normal equations would square the conditioning).  ``T[:, i, i]`` is the height
+    of direction ``i`` over the span of the previous ones.  Vectorised over the hulls: r ≤ n is small,
+    so for many hulls these few (B, n) passes cost less than a batched LAPACK call per hull.
+    """
+    b, r, n = directions.shape
+    basis = np.empty_like(directions)
+    factor = np.zeros((b, r, r))
+    for i in range(r):
+        w = directions[:, i]
+        if i:
+            previous = basis[:, :i]
+            c = np.einsum("bjn,bn->bj", previous, w)
+            w = w - np.einsum("bj,bjn->bn", c, previous)
+            again = np.einsum("bjn,bn->bj", previous, w)
+            w = w - np.einsum("bj,bjn->bn", again, previous)
+            factor[:, i, :i] = c + again
+        height = np.sqrt(np.einsum("bn,bn->b", w, w))
+        factor[:, i, i] = height
+        basis[:, i] = w / np.where(height > 0, height, 1.0)[:, None]
+    return basis, factor
+
+
+def _triangular_inverse(factor: np.ndarray, diagonal: np.ndarray) -> np.ndarray:
+    """Inverse (B, r, r) of lower-triangular matrices with the given (nonzero) diagonal, row by row.
+
+    Its error is that of back substitution (triangular inverses are computed stably), and one
+    matrix product by it is cheaper than r² substitution passes over every point.
+    """
+    b, r, _ = factor.shape
+    inverse = np.zeros_like(factor)
+    for i in range(r):
+        inverse[:, i, i] = 1.0 / diagonal[:, i]
+        for j in range(i):
+            inverse[:, i, j] = -np.einsum("bk,bk->b", factor[:, i, j:i], inverse[:, j:i, j]) / diagonal[:, i]
+    return inverse
+
+
 def _enumerate(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
     """Squared distances (B, P) of points (B, P, n) to the hulls of vertices (B, K, n)."""
     n = points.shape[2]
@@ -201,22 +282,22 @@ def _enumerate(points: np.ndarray, vertices: np.ndarray) -> np.ndarray:
         r = size - 1
         for subset in itertools.combinations(range(k), size):
             base = vertices[:, subset[0]]  # (B, n)
-            directions = vertices[:, subset[1:]] - base[:, None]  # (B, r, n)
-            gram = directions @ directions.transpose(0, 2, 1)  # (B, r, r)
-            diagonal = np.prod(np.diagonal(gram, axis1=1, axis2=2), axis=-1)
-            independent = (diagonal > 0) & (np.linalg.det(gram) > _DEGENERATE * diagonal)
+            basis, factor = _orthonormal_basis(vertices[:, subset[1:]] - base[:, None])  # (B, r, n), (B, r, r)
+            heights = np.diagonal(factor, axis1=1, axis2=2)  # (B, r), ≥ 0
+            independent = heights.min(axis=1) > _DEGENERATE
             if not independent.any():
                 continue
-            inverse = np.linalg.inv(np.where(independent[:, None, None], gram, np.eye(r)))
+            inverse = _triangular_inverse(factor, np.where(independent[:, None], heights, 1.0))
             offsets = points - base[:, None]  # (B, P, n)
-            mu = inverse @ (directions @ offsets.transpose(0, 2, 1))  # (B, r, P)
+            coords = basis @ offsets.transpose(0, 2, 1)  # (B, r, P): the projection in the basis
+            mu = inverse.transpose(0, 2, 1) @ coords  # its barycentric coordinates: coords = factorᵀ μ
             # Accept only points of the hull (λ ≥ 0); the residual is then the distance to that very
             # point, so every accepted value is an upper bound and the least one is the distance.
             feasible = independent[:, None] & (mu >= 0).all(axis=1) & (mu.sum(axis=1) <= 1)
             if r == n:  # a full-dimensional simplex: the projection is the point itself
                 best[feasible] = 0.0
                 continue
-            residual = offsets - mu.transpose(0, 2, 1) @ directions
+            residual = offsets - coords.transpose(0, 2, 1) @ basis
             squared = np.einsum("bpn,bpn->bp", residual, residual)
             np.minimum(best, np.where(feasible, squared, np.inf), out=best)
     return best

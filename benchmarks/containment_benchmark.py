@@ -1,0 +1,230 @@
+"""containment-delay at scale: certification and simulation, side by side in one run.
+
+Part 1, **certification** (build + solve + verify). The zhou2025 agents on random directed graphs with
+M = 8, 16, 32, 64 followers and 3 leaders (a directed ring through the followers, M more random
+follower edges, each leader heard by M/4 random followers: every follower is reached by a leader, so
+Assumption 1 holds). The gains are fixed at the paper's printed G1, G2 (small gains that keep the
+loop certifiable on these graphs; the Riccati starts of the synthesis scale with the graph and are
+not), so each row is one LKF problem of the ``blocks`` form (LMI size
+10·M·n): ``design`` builds the conditions, solves with the named solver, writes the certificate and
+verifies it in exact arithmetic. Each case runs in its own process under an address-space cap and a timeout, so peak memory
+(``ru_maxrss``) is that case's alone and a solver that would exhaust the machine is reported, not
+fatal. The first row is the full synthesis of the paper's example (``design``, the README command).
+
+Part 2, **simulation** over 30 s (dt = 0.01): the paper's example (11 agents) and random graphs of
+100 + 10 and 1,000 + 20 agents, protocol (2) with H(t) and the nonlinearity. ``engine`` is the
+fixed-step RK4 integration alone; ``metrics`` adds the derived signals (exact hull distances of every
+follower at every step). The reference is an independent integrator: SciPy's DOP853 (rtol 1e-12) by
+the method of steps on intervals of gcd(τ1, τ2) = 0.05, with the delayed states taken from the dense
+output of earlier intervals; ``max error`` is the largest absolute deviation of any state at any
+recorded time.
+
+Usage::
+
+    python benchmarks/containment_benchmark.py            # everything (about 30 minutes)
+    python benchmarks/containment_benchmark.py --quick    # M = 8, 16; 11 and 110 agents
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing as mp
+import resource
+import sys
+import time
+import tomllib
+
+import numpy as np
+
+SOLVERS = ("cvxopt-direct", "clarabel", "scs", "cvxopt")
+PRINTED_G1, PRINTED_G2 = [[0.0194, 0.0383]], [[-0.0768], [0.3482]]
+
+
+def random_edges(n_followers: int, n_leaders: int, seed: int) -> list[list[float]]:
+    """Directed ring + n_followers random follower edges + each leader → max(1, M/4) followers (1-based)."""
+    rng = np.random.default_rng(seed)
+    pairs = {(k, (k - 1) % n_followers) for k in range(n_followers)}
+    while len(pairs) < 2 * n_followers:
+        receiver, sender = (int(v) for v in rng.integers(0, n_followers, 2))
+        if receiver != sender:
+            pairs.add((receiver, sender))
+    for leader in range(n_leaders):
+        for follower in rng.choice(n_followers, max(1, n_followers // 4), replace=False):
+            pairs.add((int(follower), n_followers + leader))
+    return [[receiver + 1, sender + 1, 1.0] for receiver, sender in sorted(pairs)]
+
+
+def _zhou2025_config() -> dict:
+    from lmi_design.registry import example_text
+
+    return tomllib.loads(example_text("containment-delay", "zhou2025"))
+
+
+def _spec(n_followers: int, n_leaders: int = 3):
+    from lmi_design.designs.containment_delay import ContainmentDelaySpec
+
+    config = _zhou2025_config()
+    config["network"] = {"followers": n_followers, "leaders": n_leaders,
+                         "edges": random_edges(n_followers, n_leaders, seed=n_followers)}
+    config.pop("simulation", None)  # the paper's initial states are for 11 agents
+    return ContainmentDelaySpec.from_dict(config)
+
+
+def _certify_child(case: str, n_followers: int, solver: str, cap_bytes: int, queue) -> None:
+    resource.setrlimit(resource.RLIMIT_AS, (cap_bytes, cap_bytes))
+    try:
+        from lmi_design.designs.containment_delay import ContainmentDelaySpec, design
+        from lmi_design.verify import verify
+        from stability.errors import InfeasibleError
+
+        if case == "paper design":
+            spec = ContainmentDelaySpec.from_dict(_zhou2025_config())
+        else:
+            spec = _spec(n_followers).with_gains(PRINTED_G1, PRINTED_G2)
+        size = 10 * spec.plant.M * spec.plant.n
+        start = time.perf_counter()
+        try:
+            certificate = design(spec, solver=solver)  # build, solve, certificate, verify
+        except InfeasibleError as exc:
+            outcome = {"total": time.perf_counter() - start, "size": size, "status": f"infeasible: {str(exc)[:60]}"}
+        else:
+            total = time.perf_counter() - start
+            start = time.perf_counter()
+            report = verify(certificate)  # once more, alone, for its time
+            outcome = {"total": total, "solve": float(certificate.solver["time_s"]),
+                       "verify": time.perf_counter() - start, "size": size,
+                       "status": f"{report.verdict.value}, {certificate.solver['name']}, "
+                                 f"margin {certificate.solver['margin']:.2e}"}
+    except MemoryError:
+        outcome = {"error": "out of memory"}
+    except Exception as exc:  # noqa: BLE001 - the benchmark reports every failure
+        outcome = {"error": f"{type(exc).__name__}: {str(exc)[:70]}"}
+    outcome["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    queue.put(outcome)
+
+
+def run_certification(case: str, n_followers: int, solver: str, *, cap_gb: float, timeout: float) -> dict:
+    """One certification case in a fresh process; its measurements or the reason it stopped."""
+    context = mp.get_context("spawn")
+    queue = context.Queue()
+    process = context.Process(target=_certify_child, args=(case, n_followers, solver, int(cap_gb * 2**30), queue))
+    process.start()
+    process.join(timeout)
+    if process.is_alive():
+        process.kill()
+        process.join()
+        return {"error": f"timeout > {timeout:.0f} s"}
+    if queue.empty():
+        return {"error": f"killed (exit {process.exitcode}; memory cap {cap_gb:g} GB?)"}
+    return queue.get()
+
+
+def _scenario(n_followers: int, n_leaders: int):
+    from sims.containment import ContainmentScenario, zhou2025_nonlinearity, zhou2025_uncertainty
+
+    if n_followers == 8:
+        from lmi_design.designs.containment_delay import ContainmentDelaySpec
+
+        spec = ContainmentDelaySpec.from_dict(_zhou2025_config())
+        x0 = np.asarray(spec.simulation.x0, dtype=float)
+    else:
+        spec = _spec(n_followers, n_leaders)
+        x0 = np.random.default_rng(n_followers).uniform(-7.0, 7.0, (n_followers + n_leaders, 2))
+    return ContainmentScenario(plant=spec.plant, G1=PRINTED_G1, G2=PRINTED_G2, x0=x0,
+                               uncertainty=zhou2025_uncertainty, nonlinearity=zhou2025_nonlinearity)
+
+
+def reference_solution(scenario, t_end: float, interval: float = 0.05):
+    """DOP853 by the method of steps (module docstring); returns a function t ↦ z(t) on [0, t_end]."""
+    from scipy.integrate import solve_ivp
+
+    from sims.containment import containment_rhs
+
+    rhs = containment_rhs(scenario, form="structured")
+    initial = scenario.pack(scenario.x0, scenario.phi0)
+    pieces = []
+
+    def z_at(s: float) -> np.ndarray:
+        if s <= 0.0:
+            return initial
+        return pieces[min(int(s / interval), len(pieces) - 1)](s)
+
+    def f(t: float, z: np.ndarray) -> np.ndarray:
+        return np.asarray(rhs(t, z, lambda tau: z_at(t - tau)), dtype=float)
+
+    z = initial
+    for j in range(int(round(t_end / interval))):
+        solution = solve_ivp(f, (j * interval, (j + 1) * interval), z, method="DOP853", rtol=1e-12, atol=1e-12,
+                             dense_output=True)
+        if not solution.success:
+            raise RuntimeError(f"reference failed on interval {j}: {solution.message}")
+        pieces.append(solution.sol)
+        z = solution.y[:, -1]
+    return z_at
+
+
+def run_simulation(n_followers: int, n_leaders: int, *, t_end: float = 30.0, dt: float = 0.01,
+                   reference: bool = True) -> dict:
+    from sims.containment import containment_rhs, simulate_containment
+    from sims.engine import SimulationOptions, simulate
+
+    scenario = _scenario(n_followers, n_leaders)
+    plant = scenario.plant
+    options = SimulationOptions(dt=dt, t_end=t_end)
+    start = time.perf_counter()
+    trajectory = simulate(containment_rhs(scenario), scenario.pack(scenario.x0, scenario.phi0), options=options,
+                          tau_max=max(plant.tau1, plant.tau2))
+    engine = time.perf_counter() - start
+    start = time.perf_counter()
+    simulate_containment(scenario, dt=dt, t_end=t_end)
+    with_metrics = time.perf_counter() - start
+    row = {"agents": plant.network.n_agents, "engine": engine, "with_metrics": with_metrics}
+    if reference:
+        start = time.perf_counter()
+        z_at = reference_solution(scenario, t_end)
+        row["reference"] = time.perf_counter() - start
+        exact = np.array([z_at(float(t)) for t in trajectory.t])
+        row["max_error"] = float(np.max(np.abs(np.asarray(trajectory.x) - exact)))
+    return row
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="M = 8, 16 and 11, 110 agents only")
+    parser.add_argument("--cap-gb", type=float, default=12.0, help="address-space cap per certification case")
+    parser.add_argument("--timeout", type=float, default=900.0, help="seconds per certification case")
+    parser.add_argument("--skip-certification", action="store_true")
+    parser.add_argument("--skip-simulation", action="store_true")
+    args = parser.parse_args(argv)
+    sizes = (8, 16) if args.quick else (8, 16, 32, 64)
+    if not args.skip_certification:
+        header = (f"{'case':<16}{'solver':<15}{'LMI':>6}{'total [s]':>10}{'solve [s]':>10}{'verify [s]':>11}"
+                  f"{'peak RSS [MB]':>15}  status")
+        print(header)
+        print("-" * len(header))
+        cases = [("paper design", 8, "auto")] + [(f"M = {m}", m, solver) for m in sizes for solver in SOLVERS]
+        for case, m, solver in cases:
+            outcome = run_certification("paper design" if case == "paper design" else "fixed gains", m, solver,
+                                        cap_gb=args.cap_gb, timeout=args.timeout)
+            cell = lambda key, width, fmt=".2f": (f"{outcome[key]:{width}{fmt}}" if key in outcome  # noqa: E731
+                                                  and outcome[key] == outcome[key] else f"{'-':>{width}}")
+            status = outcome.get("error") or outcome.get("status", "")
+            size = f"{outcome['size']:>6}" if "size" in outcome else f"{'-':>6}"
+            print(f"{case:<16}{solver:<15}{size}{cell('total', 10)}{cell('solve', 10)}{cell('verify', 11)}"
+                  f"{cell('peak_rss_mb', 15, '.0f')}  {status}", flush=True)
+        print("total = build + solve + certificate + verification (design()); solve = the final solver call;\n"
+              "verify = design-gains verify of the certificate, run once more alone; 'paper design' is the whole\n"
+              "synthesis (all starts and iterations) of the README example\n")
+    if not args.skip_simulation:
+        header = f"{'agents':>7}{'engine [s]':>12}{'with metrics [s]':>18}{'reference [s]':>15}{'max error':>12}"
+        print(header)
+        print("-" * len(header))
+        for followers, leaders in ((8, 3), (100, 10)) + (() if args.quick else ((1000, 20),)):
+            row = run_simulation(followers, leaders)
+            print(f"{row['agents']:>7}{row['engine']:>12.3f}{row['with_metrics']:>18.3f}{row['reference']:>15.1f}"
+                  f"{row['max_error']:>12.2e}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
