@@ -1,0 +1,48 @@
+"""Private argument checks shared by the kang2025 modules.
+
+A finite-number check that raises :class:`~stability.errors.SpecError` naming
+the field, and read-only float64 copies of arrays, used by
+:mod:`stability.switching_topologies`, :mod:`stability.kang2025_xi` and
+:mod:`stability.kang2025_theorem`.  Nothing here is public API.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Any
+
+import numpy as np
+
+from stability.errors import SpecError
+
+__all__: list[str] = []
+
+
+def finite_number(value: Any, name: str, *, low: float | None = None,
+                  high: float | None = None, low_open: bool = True) -> float:
+    """A finite real above ``low`` (and below ``high``); SpecError naming ``name`` otherwise."""
+    if low is not None and high is not None:
+        want = f"a finite number in ({low:g}, {high:g})"
+    elif low is not None:
+        want = f"a finite number {'>' if low_open else '>='} {low:g}"
+    else:
+        want = "a finite number"
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise SpecError(name, f"expected {want}, got {value!r}")
+    x = float(value)
+    bad = not math.isfinite(x)
+    if low is not None:
+        bad = bad or (x <= low if low_open else x < low)
+    if high is not None:
+        bad = bad or x >= high
+    if bad:
+        raise SpecError(name, f"expected {want}, got {x!r}")
+    return x
+
+
+def readonly(a: np.ndarray) -> np.ndarray:
+    """A float64 copy of ``a`` that cannot be written to (``-0.0`` normalised to ``0.0``)."""
+    a = np.array(a, dtype=np.float64, copy=True) + 0.0
+    a.setflags(write=False)
+    return a
