@@ -1,0 +1,414 @@
+r"""Closed loop of kang2025: neuroadaptive fixed-time bipartite containment under switching topologies.
+
+Followers ``i = 1..N`` (kang2025 (4)) and leaders ``N+1..N+M`` ((5)) in ``n`` dimensions,
+
+.. math::
+    \dot p_i = v_i,\quad \dot v_i = g_i(p_i, v_i) + u_i, \qquad
+    \dot p_{0l} = v_{0l},\quad \dot v_{0l} = u_0(t),
+
+with the protocol of kang2025 §3 written for follower ``i`` in physical coordinates, on the topology
+``σ(t)`` active at ``t`` (a signed adjacency, ``|a_ij|`` the weights, ``sgn a_ij`` the relation):
+
+* (16)–(17) ``w_i = Σ_j |a_ij| (p_i − sgn(a_ij) p_j)``, ``s_i`` the same with velocities (leaders
+  included in the sums);
+* (18) ``φ_i = α w_i + β s_i``;
+* (19) ``θ̂̇_i = ν δ_i(x_i, t) φ_iᵀ − ρ θ̂_i`` (leakage), ``θ̂_i ∈ R^{m×n}``, ``x_i = (p_i, v_i)``;
+* (20)–(21) ``Λ_i = κ1 (w_iᵀw_i)^a + κ2 (s_iᵀs_i)^a + κ3 (w_iᵀw_i)^b + κ4 (s_iᵀs_i)^b``,
+  ``Θ_i = κ5 2^a (tr θ̂_iᵀθ̂_i)^a + κ6 2^{2b−1} (tr θ̂_iᵀθ̂_i)^b`` (powers as the proof uses them:
+  κ1, κ2 with ``a``, κ3, κ4 with ``b``; docs/reconstruction/kang2025.md);
+* (22) with the regularisation of Remark 7:
+  ``u_i = −φ_i − (Λ_i + Θ_i) φ_i / (‖φ_i‖² + e) − ϰ sign(φ_i) − θ̂_iᵀ δ_i``.
+
+The RBF network (15) has ``m`` Gaussian units ``δ_k = exp(−‖x_i − c_k(t)‖² / (2 W_k(t)²))``; the
+centres and widths are functions of time (:class:`RBFLayer`). The topology switches every dwell
+time ``T_c`` through the list of topologies, cyclically (kang2025 §4: 1, 2, 1, 2, …); the switching
+instants must be grid nodes, and the active topology is updated in the engine's ``on_step`` hook, so
+every RK4 stage of a step sees the topology of the step's start and the derivative stored at a
+switching node is the right-hand one.
+
+The bipartite containment errors (23)–(24) are ``p̃ = Y(p + L⁻¹L_l p_0)``, ``ṽ`` likewise, with
+``Y`` the followers' faction signs (the gauge that makes the signed graph cooperative, leaders +1),
+``L`` the signed follower Laplacian (``L_ii = Σ_j |a_ij|`` over all neighbours, ``L_ij = −a_ij``) and
+``L_l = −A_{FL}``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from sims.engine import SimulationOptions, Trajectory, simulate
+from stability.balance import structural_balance
+from stability.errors import DimensionError, GraphError, SpecError
+from stability.network import Network
+
+__all__ = [
+    "BipartiteGains",
+    "RBFLayer",
+    "BipartiteScenario",
+    "BipartiteRun",
+    "kang2025_rbf",
+    "kang2025_leader_input",
+    "signed_laplacian_blocks",
+    "faction_signs",
+    "simulate_bipartite",
+]
+
+
+def _positive(name: str, value: float, *, allow_zero: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise SpecError(name, f"expected a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value) or value < 0 or (value == 0 and not allow_zero):
+        raise SpecError(name, f"expected a finite number {'≥' if allow_zero else '>'} 0, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True, kw_only=True)
+class BipartiteGains:
+    """Parameters of the protocol (18)–(22) of kang2025.
+
+    Parameters
+    ----------
+    alpha, beta : float
+        Composite-error gains of (18), ``> 0``.
+    a, b : float
+        Fractional powers, ``0 < a < 1 < b``.
+    kappa : tuple of six floats
+        ``κ1 … κ6 > 0`` of (20)–(21).
+    nu, rho : float
+        Adaptation gain and leakage of (19), ``> 0``.
+    sign_gain : float
+        ``ϰ ≥ 0`` of (22); Assumption 3 needs ``‖u_0(t)‖ ≤ ϰ``.
+    regularisation : float
+        ``e > 0`` of Remark 7 in ``φ/(‖φ‖² + e)``.
+
+    Examples
+    --------
+    >>> BipartiteGains(alpha=1.8, beta=1.8, a=0.5, b=1.5, kappa=(1, 1, 2, 2, 0.078, 0.005), nu=29, rho=0.5,
+    ...                sign_gain=0.5).kappa[4]
+    0.078
+    """
+
+    alpha: float
+    beta: float
+    a: float
+    b: float
+    kappa: tuple[float, ...]
+    nu: float
+    rho: float
+    sign_gain: float
+    regularisation: float = 1e-3
+
+    def __post_init__(self) -> None:
+        for name in ("alpha", "beta", "nu", "rho", "regularisation"):
+            object.__setattr__(self, name, _positive(name, getattr(self, name)))
+        object.__setattr__(self, "sign_gain", _positive("sign_gain", self.sign_gain, allow_zero=True))
+        a, b = _positive("a", self.a), _positive("b", self.b)
+        if not a < 1:
+            raise SpecError("a", f"expected 0 < a < 1, got {a!r}")
+        if not b > 1:
+            raise SpecError("b", f"expected b > 1, got {b!r}")
+        object.__setattr__(self, "a", a)
+        object.__setattr__(self, "b", b)
+        kappa = tuple(self.kappa)
+        if len(kappa) != 6:
+            raise SpecError("kappa", f"expected six gains κ1…κ6, got {len(kappa)}")
+        object.__setattr__(self, "kappa", tuple(_positive(f"kappa{k + 1}", v) for k, v in enumerate(kappa)))
+
+
+@dataclass(frozen=True, kw_only=True)
+class RBFLayer:
+    """Gaussian RBF units with time-varying centres and widths (kang2025 (15)).
+
+    Parameters
+    ----------
+    neurons : int
+        Number of units ``m``.
+    bounds : callable
+        ``bounds(t) -> (low, high)``: the centres are ``linspace(low, high, m)`` in every coordinate of
+        the input ``x_i = (p_i, v_i)``.
+    width : callable
+        ``width(t) -> W(t) > 0``, common to all units.
+    """
+
+    neurons: int
+    bounds: Callable[[float], tuple[float, float]]
+    width: Callable[[float], float]
+
+    def __post_init__(self) -> None:
+        if isinstance(self.neurons, bool) or not isinstance(self.neurons, (int, np.integer)) or self.neurons < 1:
+            raise SpecError("rbf.neurons", f"expected an integer ≥ 1, got {self.neurons!r}")
+
+    def activations(self, t: float, inputs: np.ndarray) -> np.ndarray:
+        """``δ(x, t)`` for every row of ``inputs`` (shape ``(N, 2n)``); returns ``(N, m)``."""
+        low, high = self.bounds(t)
+        centres = np.linspace(low, high, self.neurons)  # the same value in every input coordinate
+        width = float(self.width(t))
+        squared = np.sum((inputs[:, None, :] - centres[None, :, None]) ** 2, axis=2)
+        return np.exp(-squared / (2.0 * width * width))
+
+
+def kang2025_rbf() -> RBFLayer:
+    """The network of kang2025 §4 as read (docs/reconstruction/kang2025.md): 13 units, centres on
+    ``[−4.5t/(3 + 5t) − 2, 4.5t/(3 + 5t) + 2]`` in each coordinate, width ``(t + 5)/(√t + 1)``."""
+    def bounds(t: float) -> tuple[float, float]:
+        spread = 4.5 * t / (3.0 + 5.0 * t) + 2.0
+        return -spread, spread
+
+    return RBFLayer(neurons=13, bounds=bounds, width=lambda t: (t + 5.0) / (math.sqrt(t) + 1.0))
+
+
+def kang2025_leader_input(t: float, n: int = 2) -> np.ndarray:
+    """``u_0(t) = [0.3 sin(t/2), 0.4 sin(t/2)]`` (kang2025 §4.2), extended by ``0.4 sin(t/2)`` per extra axis."""
+    return np.array([0.3] + [0.4] * (n - 1)) * math.sin(t / 2.0)
+
+
+def signed_laplacian_blocks(network: Network) -> tuple[np.ndarray, np.ndarray]:
+    """``(L, L_l)``: ``L_ii = Σ_j |a_ij|`` over all neighbours, ``L_ij = −a_ij`` among followers,
+    ``L_l = −A_FL`` (so that ``w = (L ⊗ I)p + (L_l ⊗ I)p_0``, kang2025 (16))."""
+    A = np.asarray(network.adjacency, dtype=float)
+    N = network.n_followers
+    L = -A[:N, :N].copy()
+    np.fill_diagonal(L, np.abs(A[:N]).sum(axis=1))
+    return L, -A[:N, N:]
+
+
+def faction_signs(network: Network) -> np.ndarray:
+    """``Y`` of kang2025 §2.2 for the followers (+1 with the leaders, −1 against), from structural balance.
+
+    Raises
+    ------
+    GraphError
+        If the signed graph is not structurally balanced (naming a negative cycle).
+    """
+    result = structural_balance(network)
+    if not result.balanced:
+        raise GraphError(f"the signed graph is not structurally balanced: negative cycle through agents "
+                         f"{list(result.negative_cycle)}")
+    gauge = np.asarray(result.gauge, dtype=float)
+    N = network.n_followers
+    leaders = gauge[N:]
+    if leaders.size and not np.all(leaders == leaders[0]):
+        raise GraphError("the leaders are in different factions; kang2025 needs every leader in one (Y_l = I)")
+    return gauge[:N] * (leaders[0] if leaders.size else 1.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class BipartiteScenario:
+    """Agents, topologies and protocol of one kang2025 run.
+
+    Parameters
+    ----------
+    topologies : sequence of Network
+        Signed networks on the same agents (followers first), used in turn for ``dwell_time`` each.
+    dwell_time : float
+        ``T_c > 0``.
+    gains : BipartiteGains
+    rbf : RBFLayer
+    amplitude, frequency : array_like, shape (N, n)
+        Follower uncertainty (kang2025 Table 4): ``g_ic = A_ic v_ic sin(f_ic p_iy)`` (``p_iy`` the
+        second coordinate, as printed for both channels).
+    p0, v0 : array_like, shape (N + M, n)
+        Initial positions and velocities (followers first).
+    leader_input : callable
+        ``u_0(t) -> (n,)``, common to every leader.
+    """
+
+    topologies: tuple[Network, ...]
+    dwell_time: float
+    gains: BipartiteGains
+    rbf: RBFLayer
+    amplitude: np.ndarray
+    frequency: np.ndarray
+    p0: np.ndarray
+    v0: np.ndarray
+    leader_input: Callable[[float], np.ndarray]
+    _blocks: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        topologies = tuple(self.topologies)
+        if not topologies or not all(isinstance(t, Network) for t in topologies):
+            raise SpecError("topologies", "expected one or more Network objects")
+        N, agents = topologies[0].n_followers, topologies[0].n_agents
+        for k, topology in enumerate(topologies):
+            if (topology.n_followers, topology.n_agents) != (N, agents):
+                raise DimensionError(f"topologies[{k}]", f"expected {N} followers of {agents} agents, got "
+                                                         f"{topology.n_followers} of {topology.n_agents}")
+        object.__setattr__(self, "topologies", topologies)
+        object.__setattr__(self, "dwell_time", _positive("dwell_time", self.dwell_time))
+        p0 = np.array(self.p0, dtype=float)
+        if p0.ndim != 2 or p0.shape[0] != agents:
+            raise DimensionError("p0", f"expected shape ({agents}, n), got {p0.shape}")
+        n = p0.shape[1]
+        for name, shape in (("v0", (agents, n)), ("amplitude", (N, n)), ("frequency", (N, n))):
+            value = np.array(getattr(self, name), dtype=float)
+            if value.shape != shape:
+                raise DimensionError(name, f"expected shape {shape}, got {value.shape}")
+            if not np.all(np.isfinite(value)):
+                raise SpecError(name, "expected finite values, found NaN or inf")
+            object.__setattr__(self, name, value)
+        if not np.all(np.isfinite(p0)):
+            raise SpecError("p0", "expected finite values, found NaN or inf")
+        if n < 2:
+            raise DimensionError("p0", f"expected at least 2 coordinates (g uses p_iy), got {n}")
+        object.__setattr__(self, "p0", p0)
+        blocks = tuple(signed_laplacian_blocks(t) + (faction_signs(t),) for t in topologies)
+        object.__setattr__(self, "_blocks", blocks)
+
+    @property
+    def n_followers(self) -> int:
+        """``N``."""
+        return self.topologies[0].n_followers
+
+    @property
+    def n(self) -> int:
+        """Space dimension."""
+        return self.p0.shape[1]
+
+    def topology_index(self, t: float) -> int:
+        """Index of the topology active on ``[k T_c, (k+1) T_c)`` containing ``t`` (cyclic)."""
+        return int(math.floor(t / self.dwell_time + 1e-9)) % len(self.topologies)
+
+    def blocks(self, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(L, L_l, Y)`` of topology ``index``."""
+        return self._blocks[index]
+
+
+@dataclass(frozen=True)
+class BipartiteRun:
+    """A recorded kang2025 run (arrays read-only): ``t`` (T,), ``p``, ``v`` (T, N+M, n), ``theta`` (T, N, m, n),
+    ``p_error``, ``v_error`` (T, N, n) the containment errors (23)–(24), ``topology`` (T,) the active index,
+    ``nn_error`` (T, N, n) ``g_i − θ̂_iᵀδ_i``, ``control`` (T, N, n) and the engine's ``trajectory``."""
+
+    t: np.ndarray
+    p: np.ndarray
+    v: np.ndarray
+    theta: np.ndarray
+    p_error: np.ndarray
+    v_error: np.ndarray
+    topology: np.ndarray
+    nn_error: np.ndarray
+    control: np.ndarray
+    trajectory: Trajectory
+
+
+class _Loop:
+    """The right-hand side, holding the active topology (updated at grid nodes by ``on_step``)."""
+
+    def __init__(self, scenario: BipartiteScenario) -> None:
+        self.scenario = scenario
+        self.index = scenario.topology_index(0.0)
+        agents, n = scenario.p0.shape
+        self.shape = (agents, n)
+        self.N = scenario.n_followers
+        self.m = scenario.rbf.neurons
+
+    def unpack(self, z: np.ndarray):
+        agents, n = self.shape
+        size = agents * n
+        p = z[:size].reshape(agents, n)
+        v = z[size:2 * size].reshape(agents, n)
+        theta = z[2 * size:].reshape(self.N, self.m, n)
+        return p, v, theta
+
+    def uncertainty(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
+        s = self.scenario
+        return s.amplitude * v * np.sin(s.frequency * p[:, 1:2])
+
+    def parts(self, t: float, z: np.ndarray):
+        s, g = self.scenario, self.scenario.gains
+        p, v, theta = self.unpack(z)
+        N = self.N
+        L, L_l, _ = s.blocks(self.index)
+        w = L @ p[:N] + L_l @ p[N:]
+        sv = L @ v[:N] + L_l @ v[N:]
+        phi = g.alpha * w + g.beta * sv
+        delta = s.rbf.activations(t, np.hstack([p[:N], v[:N]]))
+        estimate = np.einsum("im,imc->ic", delta, theta)
+        k1, k2, k3, k4, k5, k6 = g.kappa
+        ww, ss = np.sum(w * w, axis=1), np.sum(sv * sv, axis=1)
+        trace = np.sum(theta * theta, axis=(1, 2))
+        Lam = k1 * ww ** g.a + k2 * ss ** g.a + k3 * ww ** g.b + k4 * ss ** g.b
+        Theta = k5 * 2 ** g.a * trace ** g.a + k6 * 2 ** (2 * g.b - 1) * trace ** g.b
+        norm2 = np.sum(phi * phi, axis=1)
+        u = (-phi - ((Lam + Theta) / (norm2 + g.regularisation))[:, None] * phi
+             - g.sign_gain * np.sign(phi) - estimate)
+        theta_dot = g.nu * delta[:, :, None] * phi[:, None, :] - g.rho * theta
+        return p, v, u, theta_dot, estimate
+
+    def __call__(self, t: float, z: np.ndarray, lookup) -> np.ndarray:
+        p, v, u, theta_dot, _ = self.parts(t, z)
+        N = self.N
+        acceleration = np.empty_like(v)
+        acceleration[:N] = self.uncertainty(p[:N], v[:N]) + u
+        acceleration[N:] = self.scenario.leader_input(t)
+        return np.concatenate([v.ravel(), acceleration.ravel(), theta_dot.ravel()])
+
+    def on_step(self, t: float, z: np.ndarray) -> None:
+        self.index = self.scenario.topology_index(t)
+
+
+def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 0.01, t_end: float = 18.0) -> BipartiteRun:
+    """Integrate a kang2025 scenario by RK4 and derive its signals.
+
+    Parameters
+    ----------
+    scenario : BipartiteScenario
+    dt : float
+        Step; ``T_c`` must be an integer multiple of it (switching instants on the grid).
+    t_end : float
+        Horizon (kang2025 Table 5: three dwell intervals of 6 s).
+
+    Returns
+    -------
+    BipartiteRun
+
+    Raises
+    ------
+    SpecError
+        If ``T_c/dt`` is not an integer (field ``dt``) or an engine option is invalid.
+    """
+    if not isinstance(scenario, BipartiteScenario):
+        raise SpecError("scenario", f"expected a BipartiteScenario, got {type(scenario).__name__}")
+    ratio = scenario.dwell_time / dt
+    if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio):
+        raise SpecError("dt", f"expected dt dividing the dwell time {scenario.dwell_time} (switching on the grid), "
+                              f"got T_c/dt = {ratio:.6g}")
+    loop = _Loop(scenario)
+    N, n, m = scenario.n_followers, scenario.n, scenario.rbf.neurons
+    z0 = np.concatenate([scenario.p0.ravel(), scenario.v0.ravel(), np.zeros(N * m * n)])
+    options = SimulationOptions(dt=dt, t_end=t_end)
+    trajectory = simulate(loop, z0, options=options, on_step=loop.on_step,
+                          metadata={"scenario": "bipartite-switching", "dwell_time": scenario.dwell_time,
+                                    "topologies": len(scenario.topologies), "n_followers": N, "n": n})
+    T = trajectory.t.size
+    p = np.empty((T,) + scenario.p0.shape)
+    v = np.empty_like(p)
+    theta = np.empty((T, N, m, n))
+    p_error = np.empty((T, N, n))
+    v_error = np.empty_like(p_error)
+    topology = np.empty(T, dtype=int)
+    nn_error = np.empty((T, N, n))
+    control = np.empty((T, N, n))
+    for k, (t, z) in enumerate(zip(trajectory.t, trajectory.x)):
+        # the topology of [t_k, t_k+1): at a switching node the new one (the engine's convention)
+        loop.index = scenario.topology_index(float(t))
+        pk, vk, uk, _, estimate = loop.parts(float(t), z)
+        p[k], v[k], theta[k] = pk, vk, loop.unpack(z)[2]
+        L, L_l, Y = scenario.blocks(loop.index)
+        target_p = np.linalg.solve(L, L_l @ pk[N:])
+        target_v = np.linalg.solve(L, L_l @ vk[N:])
+        p_error[k] = Y[:, None] * (pk[:N] + target_p)
+        v_error[k] = Y[:, None] * (vk[:N] + target_v)
+        topology[k] = loop.index
+        nn_error[k] = loop.uncertainty(pk[:N], vk[:N]) - estimate
+        control[k] = uk
+    arrays = dict(p=p, v=v, theta=theta, p_error=p_error, v_error=v_error, topology=topology, nn_error=nn_error,
+                  control=control)
+    for value in arrays.values():
+        value.setflags(write=False)
+    return BipartiteRun(t=trajectory.t, trajectory=trajectory, **arrays)

@@ -1,0 +1,132 @@
+"""The kang2025 closed loop (sims/bipartite_switching.py) against the protocol written agent by agent.
+
+* the right-hand side equals (16)–(22) and (19) evaluated follower by follower with Python loops;
+* the topology switches at multiples of T_c, and every stage of a step uses the step's topology;
+* the containment errors (23)–(24) vanish when every follower sits at its (mirrored) hull point;
+* validation names the field.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from sims.bipartite_switching import (
+    BipartiteGains,
+    BipartiteScenario,
+    faction_signs,
+    kang2025_leader_input,
+    kang2025_rbf,
+    signed_laplacian_blocks,
+    simulate_bipartite,
+)
+from stability.errors import DimensionError, GraphError, SpecError
+from stability.network import Network
+
+
+def _undirected(links):
+    return [edge for a, b, w in links for edge in ([a, b, w], [b, a, w])]
+
+
+TOPOLOGY_1 = _undirected([(1, 2, 1.0), (2, 3, 1.0), (3, 4, 1.0), (4, 5, -1.0), (5, 6, 1.0), (6, 7, 1.0), (7, 8, 1.0)]) \
+    + [[1, 9, 1.0], [3, 10, 1.0], [5, 11, -1.0], [7, 12, -1.0]]
+TOPOLOGY_2 = _undirected([(1, 2, 1.0), (2, 4, 1.0), (1, 3, 1.0), (3, 8, -1.0), (5, 7, 1.0), (6, 8, 1.0), (5, 6, 1.0)]) \
+    + [[2, 10, 1.0], [4, 9, 1.0], [6, 12, -1.0], [8, 11, -1.0]]
+GAINS = BipartiteGains(alpha=1.8, beta=1.8, a=0.5, b=1.5, kappa=(1, 1, 2, 2, 0.078, 0.005), nu=29, rho=0.5,
+                       sign_gain=0.5)
+
+
+def scenario(**overrides) -> BipartiteScenario:
+    nets = tuple(Network.from_edges(e, n_followers=8, n_leaders=4) for e in (TOPOLOGY_1, TOPOLOGY_2))
+    rng = np.random.default_rng(0)
+    values = dict(topologies=nets, dwell_time=0.05, gains=GAINS, rbf=kang2025_rbf(),
+                  amplitude=rng.uniform(-0.8, 0.8, (8, 2)), frequency=rng.uniform(-0.8, 0.8, (8, 2)),
+                  p0=rng.uniform(-1, 1, (12, 2)), v0=rng.uniform(-1, 1, (12, 2)), leader_input=kang2025_leader_input)
+    values.update(overrides)
+    return BipartiteScenario(**values)
+
+
+def protocol_by_agent(s: BipartiteScenario, topology: int, t: float, p, v, theta):
+    """(ṗ, v̇, θ̂̇) from kang2025 (4), (5), (15)–(22), one agent at a time."""
+    net = s.topologies[topology]
+    a, N, g = net.adjacency, s.n_followers, s.gains
+    low, high = s.rbf.bounds(t)
+    centres = np.linspace(low, high, s.rbf.neurons)
+    width = s.rbf.width(t)
+    v_dot, theta_dot = np.zeros_like(v), np.zeros_like(theta)
+    v_dot[N:] = s.leader_input(t)
+    for i in range(N):
+        w = sum(abs(a[i, j]) * (p[i] - np.sign(a[i, j]) * p[j]) for j in range(net.n_agents) if a[i, j] != 0)
+        sv = sum(abs(a[i, j]) * (v[i] - np.sign(a[i, j]) * v[j]) for j in range(net.n_agents) if a[i, j] != 0)
+        phi = g.alpha * w + g.beta * sv
+        x = np.concatenate([p[i], v[i]])
+        delta = np.array([math.exp(-np.sum((x - c) ** 2) / (2 * width ** 2)) for c in centres])
+        k1, k2, k3, k4, k5, k6 = g.kappa
+        Lam = k1 * (w @ w) ** g.a + k2 * (sv @ sv) ** g.a + k3 * (w @ w) ** g.b + k4 * (sv @ sv) ** g.b
+        tr = float(np.sum(theta[i] ** 2))
+        Theta = k5 * 2 ** g.a * tr ** g.a + k6 * 2 ** (2 * g.b - 1) * tr ** g.b
+        u = -phi - (Lam + Theta) * phi / (phi @ phi + g.regularisation) - g.sign_gain * np.sign(phi) - theta[i].T @ delta
+        uncertainty = s.amplitude[i] * v[i] * np.sin(s.frequency[i] * p[i, 1])
+        v_dot[i] = uncertainty + u
+        theta_dot[i] = g.nu * np.outer(delta, phi) - g.rho * theta[i]
+    return v.copy(), v_dot, theta_dot
+
+
+@pytest.mark.parametrize("topology", [0, 1])
+def test_rhs_is_the_protocol_agent_by_agent(topology) -> None:
+    from sims.bipartite_switching import _Loop
+
+    s = scenario()
+    loop = _Loop(s)
+    loop.index = topology
+    rng = np.random.default_rng(topology + 1)
+    p, v = rng.normal(size=(12, 2)), rng.normal(size=(12, 2))
+    theta = rng.normal(size=(8, 13, 2))
+    z = np.concatenate([p.ravel(), v.ravel(), theta.ravel()])
+    got = loop(0.7, z, None)
+    p_dot, v_dot, theta_dot = protocol_by_agent(s, topology, 0.7, p, v, theta)
+    np.testing.assert_allclose(got, np.concatenate([p_dot.ravel(), v_dot.ravel(), theta_dot.ravel()]),
+                               rtol=1e-12, atol=1e-12)
+
+
+def test_switching_follows_the_dwell_time() -> None:
+    s = scenario()
+    run = simulate_bipartite(s, dt=0.01, t_end=0.2)
+    expected = [int(math.floor(t / 0.05 + 1e-9)) % 2 for t in run.t]
+    assert run.topology.tolist() == expected
+    assert set(run.topology.tolist()) == {0, 1}
+
+
+def test_errors_vanish_at_the_hull_points() -> None:
+    s = scenario()
+    for index in range(2):
+        L, L_l, Y = s.blocks(index)
+        leaders = s.p0[8:]
+        followers = -np.linalg.solve(L, L_l @ leaders)  # w = 0: each follower at its hull point
+        assert np.allclose(L @ followers + L_l @ leaders, 0.0)
+        # cooperative followers inside the leaders' hull, antagonistic ones inside the mirrored hull
+        W = -Y[:, None] * np.linalg.solve(L, L_l)
+        assert np.all(W > -1e-12) and np.allclose(W.sum(axis=1), 1.0)
+    assert faction_signs(s.topologies[0]).tolist() == [1, 1, 1, 1, -1, -1, -1, -1]
+
+
+def test_signed_laplacian_blocks() -> None:
+    net = Network.from_edges([[1, 2, -2.0], [2, 1, -2.0], [1, 3, 1.0], [2, 3, -0.5]], n_followers=2, n_leaders=1)
+    L, L_l = signed_laplacian_blocks(net)
+    assert L.tolist() == [[3.0, 2.0], [2.0, 2.5]]
+    assert L_l.tolist() == [[-1.0], [0.5]]
+
+
+def test_validation_names_the_field() -> None:
+    with pytest.raises(SpecError, match="^a"):
+        BipartiteGains(alpha=1, beta=1, a=1.2, b=1.5, kappa=(1,) * 6, nu=1, rho=1, sign_gain=0)
+    with pytest.raises(SpecError, match="kappa"):
+        BipartiteGains(alpha=1, beta=1, a=0.5, b=1.5, kappa=(1,) * 5, nu=1, rho=1, sign_gain=0)
+    with pytest.raises(DimensionError, match="amplitude"):
+        scenario(amplitude=np.zeros((7, 2)))
+    with pytest.raises(SpecError, match="dt"):
+        simulate_bipartite(scenario(dwell_time=0.055), dt=0.01, t_end=0.1)
+    unbalanced = _undirected([(1, 2, 1.0), (2, 3, -1.0), (3, 1, 1.0)]) + [[1, 4, 1.0]]
+    net = Network.from_edges(unbalanced, n_followers=3, n_leaders=1)
+    with pytest.raises(GraphError, match="negative cycle"):
+        faction_signs(net)
