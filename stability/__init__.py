@@ -15,6 +15,12 @@ Switching topologies (kang2025)
     :class:`BipartiteControlParameters`, :data:`KANG2025_PARAMETERS`,
     :class:`ConditionCheck`, :class:`ComparisonInequality`, :class:`Theorem1Result`,
     :func:`check_theorem1`
+Settling-time bounds (every fixed-time lemma, with its comparison system)
+    :class:`SettlingTime`, :class:`SwitchedSettlingTime`, :func:`fixed_time_bound`,
+    :func:`symmetric_fixed_time_bound`, :func:`practical_fixed_time_bound`,
+    :func:`switched_fixed_time_bound`, :func:`switched_fixed_time_curve`,
+    :func:`kang2025_coefficients`, :func:`xiong2025_observer_rate`, :func:`xiong2025_observer_time`,
+    :func:`xiong2025_disturbance_observer_time`, :func:`xiong2025_tracking_time`
 Exceptions
     see :mod:`stability.errors`
 """
@@ -50,6 +56,20 @@ from stability.kang2025_theorem import (
 from stability.kang2025_xi import XiConstants, XiMatrices, xi_constants, xi_matrices
 from stability.models import LinearModel, as_matrices
 from stability.network import Network
+from stability.settling import (
+    SettlingTime,
+    SwitchedSettlingTime,
+    fixed_time_bound,
+    kang2025_coefficients,
+    practical_fixed_time_bound,
+    switched_fixed_time_bound,
+    switched_fixed_time_curve,
+    symmetric_fixed_time_bound,
+    xiong2025_disturbance_observer_time,
+    xiong2025_observer_rate,
+    xiong2025_observer_time,
+    xiong2025_tracking_time,
+)
 from stability.switching_topologies import (
     KANG2025_TOPOLOGIES,
     SwitchingTopologies,
@@ -57,38 +77,50 @@ from stability.switching_topologies import (
 )
 
 __all__ = [
+    "apply_gauge",
+    "as_matrices",
     "BalanceResult",
     "BipartiteControlParameters",
     "CertificateError",
+    "check_theorem1",
     "ComparisonInequality",
     "ConditionCheck",
     "DelayCrossing",
     "DelayMarginResult",
     "DigestMismatchError",
     "DimensionError",
+    "exact_delay_margin",
+    "fixed_time_bound",
     "GraphError",
     "InfeasibleError",
+    "kang2025_coefficients",
     "KANG2025_PARAMETERS",
     "KANG2025_TOPOLOGIES",
     "LinearModel",
+    "load_topologies",
     "MatrixValidationError",
     "Network",
+    "practical_fixed_time_bound",
+    "rightmost_roots",
     "RightmostRoots",
+    "SettlingTime",
     "SolverError",
     "SpecError",
-    "SwitchingTopologies",
-    "Theorem1Result",
-    "ToolboxError",
-    "XiConstants",
-    "XiMatrices",
-    "apply_gauge",
-    "as_matrices",
-    "check_theorem1",
-    "exact_delay_margin",
-    "load_topologies",
-    "rightmost_roots",
     "spectral_abscissa",
     "structural_balance",
+    "switched_fixed_time_bound",
+    "switched_fixed_time_curve",
+    "SwitchedSettlingTime",
+    "SwitchingTopologies",
+    "symmetric_fixed_time_bound",
+    "Theorem1Result",
+    "ToolboxError",
     "xi_constants",
     "xi_matrices",
+    "XiConstants",
+    "XiMatrices",
+    "xiong2025_disturbance_observer_time",
+    "xiong2025_observer_rate",
+    "xiong2025_observer_time",
+    "xiong2025_tracking_time",
 ]
