@@ -3,9 +3,10 @@
 Part 1, **certification** (build + solve + verify). The zhou2025 agents on random directed graphs with
 M = 8, 16, 32, 64 followers and 3 leaders (a directed ring through the followers, M more random
 follower edges, each leader heard by M/4 random followers: every follower is reached by a leader, so
-Assumption 1 holds). The gains are fixed at the paper's printed G1, G2 (small gains that keep the
-loop certifiable on these graphs; the Riccati starts of the synthesis scale with the graph and are
-not), so each row is one LKF problem of the ``blocks`` form (LMI size
+Assumption 1 holds). The gains are fixed at a quarter of the paper's printed G1, G2: certifiable on
+these graphs (the printed gains themselves are not), and nonzero, so the LMI has the coupling of a
+real design (with G1 = G2 = 0 it is block-diagonal up to the uncertainty, and sparse solvers look
+far better than they are: measured Clarabel 1.4 s against 160 s at M = 8). Each row is one LKF problem of the ``blocks`` form (LMI size
 10·M·n): ``design`` builds the conditions, solves with the named solver, writes the certificate and
 verifies it in exact arithmetic. Each case runs in its own process under an address-space cap and a timeout, so peak memory
 (``ru_maxrss``) is that case's alone and a solver that would exhaust the machine is reported, not
@@ -80,7 +81,8 @@ def _certify_child(case: str, n_followers: int, solver: str, cap_bytes: int, que
         if case == "paper design":
             spec = ContainmentDelaySpec.from_dict(_zhou2025_config())
         else:
-            spec = _spec(n_followers).with_gains(PRINTED_G1, PRINTED_G2)
+            spec = _spec(n_followers).with_gains((0.25 * np.array(PRINTED_G1)).tolist(),
+                                                 (0.25 * np.array(PRINTED_G2)).tolist())
         size = 10 * spec.plant.M * spec.plant.n
         start = time.perf_counter()
         try:
@@ -193,16 +195,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="M = 8, 16 and 11, 110 agents only")
     parser.add_argument("--cap-gb", type=float, default=12.0, help="address-space cap per certification case")
     parser.add_argument("--timeout", type=float, default=900.0, help="seconds per certification case")
+    parser.add_argument("--sizes", type=int, nargs="+", help="follower counts M (default 8 16 32 64)")
+    parser.add_argument("--solvers", nargs="+", choices=SOLVERS, help="solvers (default: all)")
     parser.add_argument("--skip-certification", action="store_true")
     parser.add_argument("--skip-simulation", action="store_true")
     args = parser.parse_args(argv)
-    sizes = (8, 16) if args.quick else (8, 16, 32, 64)
+    sizes = args.sizes or ((8, 16) if args.quick else (8, 16, 32, 64))
+    solvers = args.solvers or SOLVERS
     if not args.skip_certification:
         header = (f"{'case':<16}{'solver':<15}{'LMI':>6}{'total [s]':>10}{'solve [s]':>10}{'verify [s]':>11}"
                   f"{'peak RSS [MB]':>15}  status")
         print(header)
         print("-" * len(header))
-        cases = [("paper design", 8, "auto")] + [(f"M = {m}", m, solver) for m in sizes for solver in SOLVERS]
+        cases = [("paper design", 8, "auto")] + [(f"M = {m}", m, solver) for m in sizes for solver in solvers]
         for case, m, solver in cases:
             outcome = run_certification("paper design" if case == "paper design" else "fixed gains", m, solver,
                                         cap_gb=args.cap_gb, timeout=args.timeout)

@@ -3,7 +3,8 @@
 References: closed-form answers (interval, square, triangle, segment); the projection's optimality
 condition ⟨p − q, v_i − q⟩ ≤ 0 for every vertex (q is then *the* nearest point of the hull);
 SciPy's SLSQP on the simplex QP and dense sampling of the simplex (tests only); exact rational
-arithmetic on nearly degenerate hulls; and the two methods of the module against each other.
+arithmetic on nearly degenerate hulls (face enumeration in general, the exact planar hull in the
+plane); and the three methods of the module against each other.
 """
 
 from __future__ import annotations
@@ -18,10 +19,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize
 
+import sims.hull
 from sims.hull import ENUMERATION_LIMIT, hull_distance, hull_distances, nearest_hull_point
 from stability.errors import DimensionError, SpecError
 
-METHODS = ("enumerate", "wolfe")
+METHODS = ("enumerate", "facets", "wolfe")
 SQUARE = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]])
 
 
@@ -75,6 +77,41 @@ def exact_distance(point: np.ndarray, vertices: np.ndarray) -> float:
     return math.sqrt(best)
 
 
+def exact_planar_distance(point: np.ndarray, vertices: np.ndarray) -> float:
+    """Independent reference in the plane, for many vertices: the exact hull, then the exact distance.
+
+    Andrew's monotone chain with exact (rational) orientation signs gives the hull's vertices; the
+    point is inside if it is on the left of (or on) every edge, else the distance is the least
+    distance to an edge.  Only the final square root rounds.
+    """
+    p = tuple(Fraction(float(c)) for c in point)
+    vs = sorted({tuple(Fraction(float(c)) for c in v) for v in vertices})
+
+    def turn(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    def squared_to_segment(a, b):
+        e, w = (b[0] - a[0], b[1] - a[1]), (p[0] - a[0], p[1] - a[1])
+        t = min(max((w[0] * e[0] + w[1] * e[1]) / (e[0] * e[0] + e[1] * e[1]), Fraction(0)), Fraction(1))
+        return (w[0] - t * e[0]) ** 2 + (w[1] - t * e[1]) ** 2
+
+    if len(vs) == 1:
+        return math.sqrt((p[0] - vs[0][0]) ** 2 + (p[1] - vs[0][1]) ** 2)
+    chains = []
+    for sequence in (vs, vs[::-1]):
+        chain = []
+        for v in sequence:
+            while len(chain) >= 2 and turn(chain[-2], chain[-1], v) <= 0:
+                chain.pop()
+            chain.append(v)
+        chains.append(chain[:-1])
+    hull = chains[0] + chains[1]
+    edges = list(zip(hull, hull[1:] + hull[:1]))
+    if len(hull) >= 3 and all(turn(a, b, p) >= 0 for a, b in edges):
+        return 0.0
+    return math.sqrt(min(squared_to_segment(a, b) for a, b in edges))
+
+
 def rotation(angle: float) -> np.ndarray:
     return np.array([[math.cos(angle), -math.sin(angle)], [math.sin(angle), math.cos(angle)]])
 
@@ -116,9 +153,14 @@ def test_one_vertex_and_repeated_and_collinear(method):
 @pytest.mark.parametrize("method", METHODS)
 def test_vertices_are_at_distance_zero(method):
     rng = np.random.default_rng(1)
-    for n, k in ((1, 3), (2, 5), (3, 4), (4, 6)):
+    for n, k in ((1, 3), (2, 5), (3, 4), (4, 6), (2, 12), (3, 9)):
         vertices = rng.standard_normal((k, n)) * 10.0
-        assert np.all(hull_distance(vertices, vertices, method=method) == 0.0)
+        distances = hull_distance(vertices, vertices, method=method)
+        if method == "facets":  # distances to edges through matrix products: zero to rounding
+            radius = np.linalg.norm(vertices - vertices.mean(axis=0), axis=1).max()
+            assert np.all(distances <= 1e-15 * radius)
+        else:
+            assert np.all(distances == 0.0)
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -177,13 +219,14 @@ def test_against_dense_sampling_of_the_simplex():
         assert brute - value <= 2e-2  # sampling resolution
 
 
-def test_many_vertices_use_wolfe_and_agree():
+def test_many_vertices_use_facets_and_agree():
     rng = np.random.default_rng(4)
     vertices = rng.standard_normal((30, 3))  # Σ C(30, s≤4) = 31 930 subsets > ENUMERATION_LIMIT
     assert sum(math.comb(30, s) for s in range(1, 5)) > ENUMERATION_LIMIT
     points = 3.0 * rng.standard_normal((6, 3))
     auto = hull_distance(points, vertices)
-    np.testing.assert_allclose(auto, hull_distance(points, vertices, method="wolfe"), atol=0)
+    np.testing.assert_array_equal(auto, hull_distance(points, vertices, method="facets"))
+    np.testing.assert_allclose(auto, hull_distance(points, vertices, method="wolfe"), rtol=0, atol=1e-13)
     for point, value in zip(points, auto):  # the projection condition certifies the value
         q, weights = nearest_hull_point(point, vertices)
         assert np.all(weights >= 0) and np.max((vertices - q) @ (point - q)) <= 1e-12
@@ -307,6 +350,249 @@ def test_translation_and_scale_invariance():
     base = hull_distance(points, vertices)
     shifted = hull_distance(1e3 * points + 5e4, 1e3 * vertices + 5e4)
     np.testing.assert_allclose(shifted, 1e3 * base, rtol=1e-9, atol=1e-6)
+
+
+# --- the facets method: hulls through their boundaries ---------------------------------------------
+
+KINDS = ("random", "collinear", "coincident", "repeated", "thin", "flat", "lattice", "needle")
+
+
+def degenerate_hull(rng: np.random.Generator, n: int, k: int, kind: str, spread: float, offset: float,
+                    thinness: float) -> np.ndarray:
+    """Vertices of one of the kinds of hull that break boundary methods, rotated and moved."""
+    if kind == "collinear":
+        vertices = rng.standard_normal((k, 1)) * rng.standard_normal(n)
+    elif kind == "coincident":
+        vertices = np.repeat(rng.standard_normal((1, n)), k, axis=0)
+    elif kind == "repeated":
+        vertices = rng.standard_normal((max(1, k // 3), n))[rng.integers(0, max(1, k // 3), k)]
+    elif kind in ("thin", "flat", "needle"):
+        vertices = rng.standard_normal((k, n))
+        vertices[:, -1] *= thinness  # thin: a slab; flat: in a hyperplane; needle: thin in all but one
+        if kind == "flat":
+            vertices[:, -1] = 0.0
+        if kind == "needle":
+            vertices[:, 1:] *= thinness
+        vertices = vertices @ np.linalg.qr(rng.standard_normal((n, n)))[0]
+    elif kind == "lattice":  # many exactly collinear and coplanar vertices, repeats
+        vertices = rng.integers(-2, 3, (k, n)).astype(float)
+    else:
+        vertices = rng.standard_normal((k, n))
+    return vertices * spread + offset * rng.standard_normal(n)
+
+
+def probe_points(rng: np.random.Generator, vertices: np.ndarray) -> np.ndarray:
+    """Points inside, on edges and faces, just off them (10⁻¹⁴…1 of the size), far away, and vertices."""
+    k, n = vertices.shape
+    size = max(float(np.ptp(vertices, axis=0).max()), 1e-300)
+    inside = rng.dirichlet(np.full(k, 0.5), size=5) @ vertices
+    pairs = rng.integers(0, k, (5, 2))
+    t = rng.uniform(0.0, 1.0, (5, 1))
+    on_edges = t * vertices[pairs[:, 0]] + (1.0 - t) * vertices[pairs[:, 1]]
+    base = np.vstack([inside, on_edges])
+    near = base + rng.standard_normal(base.shape) * (10.0 ** rng.uniform(-14, 0, (len(base), 1)) * size)
+    far = vertices.mean(axis=0) + 3.0 * size * rng.standard_normal((3, n))
+    return np.vstack([base, near, far, vertices[:2]])
+
+
+@st.composite
+def hull_problems(draw, dimensions, max_k):
+    n = draw(st.sampled_from(dimensions))
+    k = draw(st.integers(1, max_k))
+    kind = draw(st.sampled_from(KINDS))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    spread = 10.0 ** draw(st.floats(-3.0, 3.0))
+    offset = spread * 10.0 ** draw(st.floats(-2.0, 2.0))
+    thinness = 10.0 ** draw(st.floats(-16.0, -4.0))
+    vertices = degenerate_hull(rng, n, k, kind, spread, offset, thinness)
+    return vertices, probe_points(rng, vertices)
+
+
+def scale_of(points: np.ndarray, vertices: np.ndarray) -> float:
+    return max(float(np.abs(points).max()), float(np.abs(vertices).max()), 1e-300)
+
+
+@settings(max_examples=60, deadline=None)
+@given(problem=hull_problems(dimensions=(2,), max_k=30))
+def test_facets_against_the_exact_planar_hull(problem):
+    vertices, points = problem
+    exact = [exact_planar_distance(p, vertices) for p in points]
+    np.testing.assert_allclose(hull_distance(points, vertices, method="facets"), exact, rtol=0,
+                               atol=1e-13 * scale_of(points, vertices))
+
+
+@settings(max_examples=40, deadline=None)
+@given(problem=hull_problems(dimensions=(1, 2, 3), max_k=7))
+def test_facets_against_exact_arithmetic(problem):
+    vertices, points = problem
+    exact = [exact_distance(p, vertices) for p in points]
+    np.testing.assert_allclose(hull_distance(points, vertices, method="facets"), exact, rtol=0,
+                               atol=1e-13 * scale_of(points, vertices))
+
+
+@settings(max_examples=40, deadline=None)
+@given(problem=hull_problems(dimensions=(2, 3), max_k=30))
+def test_facets_against_the_other_methods(problem):
+    vertices, points = problem
+    scale = scale_of(points, vertices)
+    facets = hull_distance(points, vertices, method="facets")
+    if vertices.shape[0] <= 12:
+        np.testing.assert_allclose(facets, hull_distance(points, vertices, method="enumerate"), rtol=0,
+                                   atol=1e-13 * scale)
+    # Wolfe's algorithm can be off by far more on thin hulls (see the xfail below): where the two
+    # differ, exact arithmetic decides, and must side with facets
+    wolfe = hull_distance(points, vertices, method="wolfe")
+    for point, value, other in zip(points, facets, wolfe):
+        if abs(value - other) > 1e-13 * scale:
+            assert value == pytest.approx(exact_distance(point, vertices), abs=1e-13 * scale)
+
+
+# hypothesis found it (facets against Wolfe): a hull 4.5e-10 thin, a point 1.1e-9 from it
+THIN_FOR_WOLFE = np.array([
+    [0.6438450971956372, 1.7272106038297435, 2.558613453468217],
+    [2.2856734641202934, 0.11081869129020017, 1.222617397832564],
+    [0.7992213411330306, 1.4946649267339347, 1.2920736900083976],
+    [2.141087560624237, 0.37282976489217123, 3.054731605098011],
+    [1.894316773113696, 0.47319885517337523, 1.212791260081242],
+    [1.3408781749828464, 0.9233653533184778, 0.3063883179665934],
+    [0.3949827253351914, 1.9468652094350691, 2.3978941377473277]])
+POINT_FOR_WOLFE = np.array([0.7215952131139812, 1.6375461931741586, 2.3073904216796968])
+
+
+@pytest.mark.parametrize("method", ["enumerate", "facets", pytest.param("wolfe", marks=pytest.mark.xfail(
+    strict=True, reason="known: Wolfe returns 1.1762e-09 here, 5.7e-11 too far (its KKT residual is 4e-17)"))])
+def test_thin_polyhedron_found_against_wolfe(method):
+    exact = exact_distance(POINT_FOR_WOLFE, THIN_FOR_WOLFE)
+    assert exact == pytest.approx(1.1193991274757334e-09, rel=1e-15)
+    assert hull_distance([POINT_FOR_WOLFE], THIN_FOR_WOLFE, method=method)[0] == pytest.approx(exact, abs=1e-14)
+
+
+def test_exact_planar_reference_agrees_with_face_enumeration():
+    rng = np.random.default_rng(20)
+    for kind in KINDS:
+        vertices = degenerate_hull(rng, 2, 6, kind, 1.0, 0.5, 1e-9)
+        points = probe_points(rng, vertices)
+        for point in points:
+            assert exact_planar_distance(point, vertices) == exact_distance(point, vertices)
+
+
+def test_facets_large_batch_regression():
+    """Many leaders, many followers, a few times: the case auto used to hand to Wolfe point by point."""
+    rng = np.random.default_rng(21)
+    leaders = 5.0 * rng.standard_normal((5, 20, 2))
+    followers = 4.0 * rng.standard_normal((5, 200, 2))
+    followers[:, :50] = np.einsum("tmk,tkn->tmn", rng.dirichlet(np.ones(20), size=(5, 50)), leaders)  # inside
+    followers[:, 50:60] = leaders[:, :10]  # at leaders
+    facets = hull_distances(followers, leaders, method="facets")
+    np.testing.assert_array_equal(hull_distances(followers, leaders), facets)  # what auto uses
+    np.testing.assert_allclose(facets, hull_distances(followers, leaders, method="wolfe"), rtol=0, atol=1e-12)
+    assert np.all(facets[:, :50] == 0.0)
+    for t, m in itertools.product(range(5), range(0, 200, 7)):
+        assert facets[t, m] == pytest.approx(exact_planar_distance(followers[t, m], leaders[t]), abs=1e-13)
+
+
+def test_facets_in_3d_against_exact_arithmetic_with_many_vertices():
+    rng = np.random.default_rng(22)
+    leaders = rng.standard_normal((3, 9, 3))
+    leaders[1, :, 2] *= 1e-7  # a thin one
+    leaders[2, :, 2] = 0.25  # a flat one: a polygon in space
+    followers = 1.5 * rng.standard_normal((3, 5, 3))
+    facets = hull_distances(followers, leaders, method="facets")
+    for t, m in itertools.product(range(3), range(5)):
+        assert facets[t, m] == pytest.approx(exact_distance(followers[t, m], leaders[t]), abs=1e-14)
+
+
+@pytest.mark.parametrize("rank", [0, 1, 2, 3])
+def test_facets_in_affine_subspaces_of_4d(rank):
+    """The affine hull is found by an SVD; within it the hull is a point, interval, polygon, polyhedron."""
+    rng = np.random.default_rng(23 + rank)
+    basis = np.linalg.qr(rng.standard_normal((4, 4)))[0][:rank]
+    vertices = rng.standard_normal((7, rank)) @ basis + rng.standard_normal(4)  # rank 0: one point, 7 times
+    inside = rng.dirichlet(np.ones(7), size=4) @ vertices
+    points = np.vstack([inside, vertices.mean(axis=0) + rng.standard_normal((6, 4))])
+    exact = [exact_distance(p, vertices) for p in points]
+    np.testing.assert_allclose(hull_distance(points, vertices, method="facets"), exact, rtol=0, atol=1e-13)
+
+
+@pytest.fixture
+def fallbacks(monkeypatch):
+    """The calls "facets" makes to enumeration or Wolfe's algorithm: (method, number of hulls)."""
+    calls = []
+    classic = sims.hull._classic
+
+    def recording(method, points, vertices):
+        calls.append((method, points.shape[0]))
+        return classic(method, points, vertices)
+
+    monkeypatch.setattr(sims.hull, "_classic", recording)
+    return calls
+
+
+def test_facets_falls_back_in_more_dimensions(fallbacks):
+    rng = np.random.default_rng(24)
+    vertices, points = rng.standard_normal((6, 4)), 2.0 * rng.standard_normal((5, 4))
+    facets = hull_distance(points, vertices, method="facets")
+    assert fallbacks == [("enumerate", 1)]
+    np.testing.assert_array_equal(facets, hull_distance(points, vertices, method="enumerate"))
+    many = rng.standard_normal((5, 30, 4))  # Σ C(30, s≤5) subsets > ENUMERATION_LIMIT: Wolfe
+    followers = rng.standard_normal((5, 3, 4))
+    fallbacks.clear()
+    facets = hull_distances(followers, many, method="facets")
+    assert fallbacks == [("wolfe", 5)]
+    np.testing.assert_array_equal(facets, hull_distances(followers, many, method="wolfe"))
+
+
+def test_facets_falls_back_where_qhull_fails(fallbacks, monkeypatch):
+    import scipy.spatial
+
+    def failing(*args, **kwargs):
+        raise scipy.spatial.QhullError("QH6154 (simulated)")
+
+    monkeypatch.setattr(scipy.spatial, "ConvexHull", failing)
+    rng = np.random.default_rng(27)
+    leaders, followers = rng.standard_normal((4, 8, 3)), 2.0 * rng.standard_normal((4, 6, 3))
+    leaders[2] = np.repeat(leaders[2, :1], 8, axis=0)  # a point: no Qhull
+    facets = hull_distances(followers, leaders, method="facets")
+    assert fallbacks == [("enumerate", 3)]
+    np.testing.assert_allclose(facets, hull_distances(followers, leaders, method="enumerate"), rtol=0, atol=1e-14)
+
+
+def test_slivers_and_thin_polyhedra_need_no_fallback(fallbacks):
+    """Normals from compensated arithmetic and Qhull on whitened coordinates handle both exactly."""
+    rng = np.random.default_rng(28)
+    # the bottom facet z = 0 is a sliver: its third vertex is 1e-9 off the middle of its long edge
+    sliver = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, 1e-9, 0.0], [0.5, 0.5, 1.0], [0.5, -0.5, 1.0]])
+    points = np.vstack([probe_points(rng, sliver), [[0.5, 0.0, -1e-3], [0.5, 2e-9, 0.0], [0.3, 0.0, -2.0]]])
+    np.testing.assert_allclose(hull_distance(points, sliver, method="facets"),
+                               [exact_distance(p, sliver) for p in points], rtol=0, atol=1e-15)
+    for thinness in (1e-12, 1e-9):
+        thin = degenerate_hull(rng, 3, 7, "thin", 1.0, 0.0, thinness)
+        points = probe_points(rng, thin)[::2]
+        np.testing.assert_allclose(hull_distance(points, thin, method="facets"),
+                                   [exact_distance(p, thin) for p in points], rtol=0, atol=1e-14)
+    assert fallbacks == []
+
+
+@pytest.mark.parametrize("n", [2, 3])
+def test_facets_blocks_change_only_rounding(monkeypatch, n):
+    rng = np.random.default_rng(26)
+    leaders, followers = rng.standard_normal((7, 15, n)), 2.0 * rng.standard_normal((7, 40, n))
+    leaders[3, :, -1] = 0.0  # a lower-dimensional hull among them
+    reference = hull_distances(followers, leaders, method="facets")
+    monkeypatch.setattr(sims.hull, "_BLOCK", 1 << 7)  # blocks of hulls and of points
+    monkeypatch.setattr(sims.hull, "_CACHE", 1 << 6)  # blocks of the boundary evaluation
+    # the same but for the rounding of matrix products of other shapes
+    np.testing.assert_allclose(hull_distances(followers, leaders, method="facets"), reference, rtol=0, atol=1e-14)
+
+
+@pytest.mark.parametrize(("k", "n", "m", "method"), [
+    (3, 2, 8, "enumerate"), (3, 2, 1000, "facets"), (20, 2, 1, "facets"), (4, 3, 8, "enumerate"),
+    (20, 3, 1, "facets"), (6, 4, 5, "enumerate"), (30, 4, 5, "facets"), (2, 1, 1, "enumerate")])
+def test_auto_chooses_the_cheaper_method(k, n, m, method):
+    assert sims.hull._method("auto", k, n, m) == method
+    rng = np.random.default_rng(25)
+    vertices, points = rng.standard_normal((k, n)), 2.0 * rng.standard_normal((min(m, 50), n))
+    np.testing.assert_array_equal(hull_distance(points, vertices), hull_distance(points, vertices, method=method))
 
 
 # --- properties -------------------------------------------------------------------------------------
