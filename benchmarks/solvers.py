@@ -25,12 +25,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import multiprocessing as mp
-import resource
 import sys
 import time
 
 import numpy as np
+from _isolated import run_isolated  # benchmarks/ is the script's folder, hence on sys.path
 
 SOLVERS = ("cvxopt-direct", "clarabel", "scs", "cvxopt")
 
@@ -70,39 +69,20 @@ def _lkf_conditions(n: int, order: int, seed: int = 0):
     return build_lkf_conditions(DelaySystem(A0, (A1,), (0.3,)), LKFChoice("bessel-legendre", order=order))
 
 
-def _child(kind: str, size: int, order: int, solver: str, cap_bytes: int, queue) -> None:
-    resource.setrlimit(resource.RLIMIT_AS, (cap_bytes, cap_bytes))
-    try:
-        from lmi_design.solve import solve_conditions
+def _solve_case(kind: str, size: int, order: int, solver: str) -> dict:
+    from lmi_design.solve import solve_conditions
 
-        conditions = _dense_conditions(size) if kind == "dense" else _lkf_conditions(size, order)
-        start = time.perf_counter()
-        result = solve_conditions(conditions, solver=solver)
-        elapsed = time.perf_counter() - start
-        outcome = {"time": elapsed, "solver_time": result.solve_time, "status": result.status.value, "margin": result.margin,
-                   "worst_residual": max(result.residuals.values()) if result.residuals else None}
-    except MemoryError:
-        outcome = {"error": "out of memory"}
-    except Exception as exc:  # noqa: BLE001 - the benchmark reports every failure
-        outcome = {"error": f"{type(exc).__name__}: {str(exc)[:60]}"}
-    outcome["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    queue.put(outcome)
+    conditions = _dense_conditions(size) if kind == "dense" else _lkf_conditions(size, order)
+    start = time.perf_counter()
+    result = solve_conditions(conditions, solver=solver)
+    elapsed = time.perf_counter() - start
+    return {"time": elapsed, "solver_time": result.solve_time, "status": result.status.value, "margin": result.margin,
+            "worst_residual": max(result.residuals.values()) if result.residuals else None}
 
 
 def run_one(kind: str, size: int, order: int, solver: str, *, cap_gb: float, timeout: float) -> dict:
     """Solve one problem in a fresh process and return its measurements."""
-    context = mp.get_context("spawn")
-    queue = context.Queue()
-    process = context.Process(target=_child, args=(kind, size, order, solver, int(cap_gb * 2**30), queue))
-    process.start()
-    process.join(timeout)
-    if process.is_alive():
-        process.kill()
-        process.join()
-        return {"error": f"timeout > {timeout:.0f} s"}
-    if queue.empty():
-        return {"error": f"killed (exit {process.exitcode}; memory cap {cap_gb:g} GB?)"}
-    return queue.get()
+    return run_isolated(_solve_case, (kind, size, order, solver), cap_gb=cap_gb, timeout=timeout)
 
 
 def main(argv: list[str] | None = None) -> int:

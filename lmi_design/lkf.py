@@ -52,6 +52,15 @@ __all__ = [
 INEQUALITIES = ("jensen", "wirtinger", "bessel-legendre")
 
 
+def _check_shape(field: str, array: np.ndarray, rows: int | None, cols: int | None) -> None:
+    if array.ndim != 2:
+        raise DimensionError(field, f"expected a 2-D matrix, got an array of shape {array.shape}")
+    if rows is not None and array.shape[0] != rows:
+        raise DimensionError(field, f"expected {rows} rows, got shape {array.shape}")
+    if cols is not None and array.shape[1] != cols:
+        raise DimensionError(field, f"expected {cols} columns, got shape {array.shape}")
+
+
 def real_matrix(field: str, value: object, *, rows: int | None = None, cols: int | None = None) -> np.ndarray:
     """A read-only finite float64 matrix from ``value``; errors name ``field`` (shared by the specs)."""
     try:
@@ -60,12 +69,7 @@ def real_matrix(field: str, value: object, *, rows: int | None = None, cols: int
         raise SpecError(field, f"expected a real matrix, got {value!r}") from exc
     if array.ndim == 1 and cols is not None and cols == 1:
         array = array.reshape(-1, 1)
-    if array.ndim != 2:
-        raise DimensionError(field, f"expected a 2-D matrix, got an array of shape {array.shape}")
-    if rows is not None and array.shape[0] != rows:
-        raise DimensionError(field, f"expected {rows} rows, got shape {array.shape}")
-    if cols is not None and array.shape[1] != cols:
-        raise DimensionError(field, f"expected {cols} columns, got shape {array.shape}")
+    _check_shape(field, array, rows, cols)
     if not np.all(np.isfinite(array)):
         raise SpecError(field, "expected finite entries, found NaN or inf")
     array.setflags(write=False)
@@ -93,12 +97,7 @@ def system_matrix(field: str, value: object, *, rows: int | None = None, cols: i
         array = as_rational(value)
     except (TypeError, ValueError) as exc:
         raise SpecError(field, f"expected exact rational entries, got {value!r}") from exc
-    if array.ndim != 2:
-        raise DimensionError(field, f"expected a 2-D matrix, got an array of shape {array.shape}")
-    if rows is not None and array.shape[0] != rows:
-        raise DimensionError(field, f"expected {rows} rows, got shape {array.shape}")
-    if cols is not None and array.shape[1] != cols:
-        raise DimensionError(field, f"expected {cols} columns, got shape {array.shape}")
+    _check_shape(field, array, rows, cols)
     array.setflags(write=False)
     return array
 
