@@ -29,13 +29,12 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import multiprocessing as mp
-import resource
 import sys
 import time
 import tomllib
 
 import numpy as np
+from _isolated import run_isolated  # benchmarks/ is the script's folder, hence on sys.path
 
 SOLVERS = ("cvxopt-direct", "clarabel", "scs", "cvxopt")
 PRINTED_G1, PRINTED_G2 = [[0.0194, 0.0383]], [[-0.0768], [0.3482]]
@@ -71,54 +70,33 @@ def _spec(n_followers: int, n_leaders: int = 3):
     return ContainmentDelaySpec.from_dict(config)
 
 
-def _certify_child(case: str, n_followers: int, solver: str, cap_bytes: int, queue) -> None:
-    resource.setrlimit(resource.RLIMIT_AS, (cap_bytes, cap_bytes))
-    try:
-        from lmi_design.designs.containment_delay import ContainmentDelaySpec, design
-        from lmi_design.verify import verify
-        from stability.errors import InfeasibleError
+def _certify(case: str, n_followers: int, solver: str) -> dict:
+    from lmi_design.designs.containment_delay import ContainmentDelaySpec, design
+    from lmi_design.verify import verify
+    from stability.errors import InfeasibleError
 
-        if case == "paper design":
-            spec = ContainmentDelaySpec.from_dict(_zhou2025_config())
-        else:
-            spec = _spec(n_followers).with_gains((0.25 * np.array(PRINTED_G1)).tolist(),
-                                                 (0.25 * np.array(PRINTED_G2)).tolist())
-        size = 10 * spec.plant.M * spec.plant.n
-        start = time.perf_counter()
-        try:
-            certificate = design(spec, solver=solver)  # build, solve, certificate, verify
-        except InfeasibleError as exc:
-            outcome = {"total": time.perf_counter() - start, "size": size, "status": f"infeasible: {str(exc)[:60]}"}
-        else:
-            total = time.perf_counter() - start
-            start = time.perf_counter()
-            report = verify(certificate)  # once more, alone, for its time
-            outcome = {"total": total, "solve": float(certificate.solver["time_s"]),
-                       "verify": time.perf_counter() - start, "size": size,
-                       "status": f"{report.verdict.value}, {certificate.solver['name']}, "
-                                 f"margin {certificate.solver['margin']:.2e}"}
-    except MemoryError:
-        outcome = {"error": "out of memory"}
-    except Exception as exc:  # noqa: BLE001 - the benchmark reports every failure
-        outcome = {"error": f"{type(exc).__name__}: {str(exc)[:70]}"}
-    outcome["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    queue.put(outcome)
+    if case == "paper design":
+        spec = ContainmentDelaySpec.from_dict(_zhou2025_config())
+    else:
+        spec = _spec(n_followers).with_gains((0.25 * np.array(PRINTED_G1)).tolist(),
+                                             (0.25 * np.array(PRINTED_G2)).tolist())
+    size = 10 * spec.plant.M * spec.plant.n
+    start = time.perf_counter()
+    try:
+        certificate = design(spec, solver=solver)  # build, solve, certificate, verify
+    except InfeasibleError as exc:
+        return {"total": time.perf_counter() - start, "size": size, "status": f"infeasible: {str(exc)[:60]}"}
+    total = time.perf_counter() - start
+    start = time.perf_counter()
+    report = verify(certificate)  # once more, alone, for its time
+    return {"total": total, "solve": float(certificate.solver["time_s"]), "verify": time.perf_counter() - start,
+            "size": size, "status": f"{report.verdict.value}, {certificate.solver['name']}, "
+                                    f"margin {certificate.solver['margin']:.2e}"}
 
 
 def run_certification(case: str, n_followers: int, solver: str, *, cap_gb: float, timeout: float) -> dict:
     """One certification case in a fresh process; its measurements or the reason it stopped."""
-    context = mp.get_context("spawn")
-    queue = context.Queue()
-    process = context.Process(target=_certify_child, args=(case, n_followers, solver, int(cap_gb * 2**30), queue))
-    process.start()
-    process.join(timeout)
-    if process.is_alive():
-        process.kill()
-        process.join()
-        return {"error": f"timeout > {timeout:.0f} s"}
-    if queue.empty():
-        return {"error": f"killed (exit {process.exitcode}; memory cap {cap_gb:g} GB?)"}
-    return queue.get()
+    return run_isolated(_certify, (case, n_followers, solver), cap_gb=cap_gb, timeout=timeout)
 
 
 def _scenario(n_followers: int, n_leaders: int):
