@@ -75,6 +75,11 @@ def build_parser() -> argparse.ArgumentParser:
         if name == "containment-delay":
             sub.add_argument("--max-delay", action="store_true",
                              help="largest tau2 (tau1 fixed) the designed gains tolerate, with a delay-sweep table")
+        if name == "bipartite-switching":
+            sub.add_argument("--topologies", metavar="FILE",
+                             help="TOML: followers, leaders, [[topology]] edges (default: the config's)")
+            sub.add_argument("--dwell-time", type=float, metavar="T", help="dwell time T_c [s] (default: the config's)")
+            sub.add_argument("--plot-dwell", metavar="DIR", help="write DIR/dwell_time.png (T_f vs T_c, several chi)")
     return parser
 
 
@@ -104,8 +109,33 @@ def _progress(args: argparse.Namespace):
     return lambda message: print(f"  … {message}", file=sys.stderr, flush=True)
 
 
+def _run_bipartite_switching(args: argparse.Namespace) -> int:
+    module = importlib.import_module("lmi_design.designs.bipartite_switching")
+    if args.solver is not None:
+        raise _BadInput("--solver: bipartite-switching solves nothing (exact closed-form conditions)")
+    text = None
+    if args.topologies is not None:
+        try:
+            text = Path(args.topologies).read_text(encoding="utf-8")
+        except OSError as exc:
+            raise _BadInput(f"--topologies: cannot read {args.topologies!r} ({exc.strerror})") from exc
+    spec = module.spec_from_config(_load_config(args.command, args.config), topologies_text=text,
+                                   dwell_time=args.dwell_time)
+    outcome = module.run(spec, plot_dir=args.plot_dwell)
+    path = None
+    if outcome.certificate is not None:
+        path = write_certificate(outcome.certificate, Path(args.out or f"{args.command}.cert.json"))
+    _emit(args, outcome.payload(path), outcome.text(path))
+    if path is None:
+        print(f"design-gains: not certified: {outcome.analysis.message()}", file=sys.stderr)
+        return EXIT_NOT_CERTIFIED
+    return EXIT_OK
+
+
 def _run_design(args: argparse.Namespace) -> int:
     entry = get_design(args.command)
+    if args.command == "bipartite-switching":
+        return _run_bipartite_switching(args)
     spec = entry.spec_type.from_dict(_load_config(args.command, args.config, getattr(args, "example", None)))
     if args.command == "delay-stability" and (args.max_delay or args.compare):
         return _run_max_delay(args, spec)
@@ -193,9 +223,9 @@ def _run_verify(args: argparse.Namespace) -> int:
     report = verify(certificate)
     lines = [f"{report.verdict.value}: {report.message}"]
     for condition in report.conditions:
-        lines.append(f"  {condition.name:<24}{condition.verdict.value:<14}{condition.tier:<25}{condition.message}")
+        lines.append(f"  {condition.name:<23} {condition.verdict.value:<14}{condition.tier:<25}{condition.message}")
     for claim in report.claims:
-        lines.append(f"  {claim['name']:<24}{'holds' if claim['holds'] else 'DOES NOT HOLD'}: "
+        lines.append(f"  {claim['name']:<23} {'holds' if claim['holds'] else 'DOES NOT HOLD'}: "
                      f"stored {claim['stored']}, recomputed {claim['recomputed']}")
     _emit(args, report.to_dict(), "\n".join(lines))
     return EXIT_OK if report.verified else EXIT_NOT_CERTIFIED

@@ -22,6 +22,7 @@ __all__ = ["DesignEntry", "Claim", "Rebuilt", "design_names", "get_design", "exa
 _MODULES = {
     "delay-stability": "lmi_design.designs.delay_stability",
     "containment-delay": "lmi_design.designs.containment_delay",
+    "bipartite-switching": "lmi_design.designs.bipartite_switching",
 }
 
 
