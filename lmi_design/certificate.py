@@ -19,7 +19,6 @@ import hashlib
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from importlib import metadata, resources
@@ -29,6 +28,7 @@ from typing import Any, Mapping
 import jsonschema
 
 from stability.errors import CertificateError, DigestMismatchError
+from stability.files import atomic_write
 
 __all__ = [
     "SCHEMA_ID",
@@ -195,20 +195,8 @@ def write_certificate(certificate: Certificate, path: str | os.PathLike) -> Path
     fsynced, and is renamed over ``path``; a crash leaves either the old
     file or the new one, never a partial one.
     """
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
     text = json.dumps(certificate.to_dict(), indent=2, sort_keys=True, ensure_ascii=True, allow_nan=False) + "\n"
-    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(text)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(temporary, target)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return target
+    return atomic_write(path, lambda temporary: temporary.write_text(text, encoding="utf-8"))
 
 
 def read_certificate(path: str | os.PathLike) -> Certificate:

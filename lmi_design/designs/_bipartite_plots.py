@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +16,7 @@ import scipy.optimize
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from stability.files import atomic_write
 from stability.settling import switched_fixed_time_curve
 
 __all__ = ["CHI_VALUES", "dwell_crossing", "plot_dwell_curves"]
@@ -48,19 +48,7 @@ def dwell_crossing(*, d1: float, d2: float, d3: float, iota: float, j: float, mu
 
 
 def _atomic_png(figure: Figure, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp.png", dir=path.parent)
-    os.close(handle)
-    temporary = Path(name)
-    try:
-        figure.savefig(temporary, format="png", dpi=120)
-        with open(temporary, "rb+") as stream:
-            os.fsync(stream.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        temporary.unlink(missing_ok=True)
-        raise
-    return path
+    return atomic_write(path, lambda temporary: figure.savefig(temporary, format="png", dpi=120))
 
 
 def plot_dwell_curves(path: str | os.PathLike, *, d1: float, d2: float, d3: float, iota: float, j: float,
@@ -80,8 +68,7 @@ def plot_dwell_curves(path: str | os.PathLike, *, d1: float, d2: float, d3: floa
 
     Examples
     --------
-    >>> import tempfile
-    >>> with tempfile.TemporaryDirectory() as folder:
+    >>>     >>> with tempfile.TemporaryDirectory() as folder:
     ...     out = plot_dwell_curves(Path(folder) / "f.png", d1=0.48, d2=1.3506, d3=2.4634, iota=0.5, j=1.5,
     ...                             mu=6.16, chi=0.5, dwell_time=6.0)
     ...     print(Path(out["path"]).read_bytes()[:4], round(out["crossing"]["0.5"], 3))
