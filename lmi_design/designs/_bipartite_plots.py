@@ -68,7 +68,8 @@ def plot_dwell_curves(path: str | os.PathLike, *, d1: float, d2: float, d3: floa
 
     Examples
     --------
-    >>>     >>> with tempfile.TemporaryDirectory() as folder:
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
     ...     out = plot_dwell_curves(Path(folder) / "f.png", d1=0.48, d2=1.3506, d3=2.4634, iota=0.5, j=1.5,
     ...                             mu=6.16, chi=0.5, dwell_time=6.0)
     ...     print(Path(out["path"]).read_bytes()[:4], round(out["crossing"]["0.5"], 3))

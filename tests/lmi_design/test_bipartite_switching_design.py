@@ -16,6 +16,7 @@ import pytest
 
 from lmi_design.certificate import read_certificate
 from lmi_design.cli import main
+from lmi_design.designs import _bipartite_conditions as bc
 from lmi_design.designs import bipartite_switching as bs
 from lmi_design.registry import example_text, get_design
 from lmi_design.verify import verify
@@ -134,10 +135,10 @@ def test_scalar_laplacian_closed_forms_and_strictness() -> None:
 def test_exact_laplacian_reads_decimals() -> None:
     spec = _spec(THREE, dwell_time=60.0)
     for k, L in enumerate(spec.topologies.laplacians):
-        exact = bs._exact_laplacian(spec.topologies, k)
+        exact = bc._exact_laplacian(spec.topologies, k)
         assert np.allclose(np.array(exact, dtype=float), L, rtol=0, atol=1e-15)
-    assert bs._exact_laplacian(spec.topologies, 2)[3, 3] == bs._decimal(0.8) + bs._decimal(0.7)  # 4 ← 6 (−0.8), 4 ↔ 3
-    assert bs._decimal(0.7) * 10 == 7
+    assert bc._exact_laplacian(spec.topologies, 2)[3, 3] == bc._decimal(0.8) + bc._decimal(0.7)  # 4 ← 6 (−0.8), 4 ↔ 3
+    assert bc._decimal(0.7) * 10 == 7
 
 
 # --- the exact conditions hold and fail as they should ---------------------------------------------

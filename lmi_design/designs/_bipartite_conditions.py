@@ -1,0 +1,271 @@
+"""The exact side of the ``bipartite-switching`` design: the stated constants and the conditions that prove them.
+
+The float64 constants ``Ξ0 … Ξ3`` and ``Ξ_λ`` are stated rounded to the safe side (:func:`_directed`,
+:func:`stated_from`); :func:`exact_conditions` builds the constant matrix conditions that prove them, the
+matrices ``Ξσ, Ξ̆σ, Ξ̄σ, Ξ̂σ`` in :class:`~fractions.Fraction` arithmetic from the Laplacian weights and
+parameters read as their decimals; :func:`comparison_from_constants`, :func:`stated_conditions` and
+:func:`derived_bounds` give the comparison inequality, the Theorem 1 verdicts and the bounds that follow
+from the stated constants.  Why this proves what the certificate says: the docstring of
+:mod:`lmi_design.designs.bipartite_switching`, which is the only user of this module.
+"""
+
+from __future__ import annotations
+
+import math
+from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
+from fractions import Fraction
+from typing import TYPE_CHECKING, Mapping
+
+import numpy as np
+
+from lmi_design._exact import rational_identity, rational_matmul, rational_zeros
+from lmi_design.conditions import MatrixCondition, Term
+from stability.kang2025_theorem import (
+    BipartiteControlParameters,
+    ComparisonInequality,
+    ConditionCheck,
+    Theorem1Result,
+)
+from stability.kang2025_xi import xi_matrices
+from stability.settling import SwitchedSettlingTime, switched_fixed_time_bound
+from stability.switching_topologies import SwitchingTopologies
+
+if TYPE_CHECKING:
+    from lmi_design.designs.bipartite_switching import BipartiteSwitchingSpec
+
+__all__ = [
+    "DIGITS",
+    "STATED",
+    "BOUND_KEYS",
+    "exact_conditions",
+    "float_constants",
+    "stated_from",
+    "comparison_from_constants",
+    "stated_conditions",
+    "derived_bounds",
+]
+
+#: Significant digits of the stated constants, and the relative pad that keeps them strictly safe.
+DIGITS = 6
+_PAD = 1e-9
+#: Stated constants, with the direction in which each is safe (True: an upper bound).
+STATED = {"Xi0": True, "Xi1": False, "Xi2": False, "Xi3": True, "Xi_lambda_min": False}
+#: The keys of the certificate's ``bounds``, in the order the report shows them.
+BOUND_KEYS = ("Xi0", "Xi1", "Xi2", "Xi3", "Xi_lambda_min", "Tc_min", "Tf_max", "V_residual",
+              "V_residual_before_switch", "eta_residual")
+
+
+# ---------------------------------------------------------------------------
+# Exact matrices and conditions
+# ---------------------------------------------------------------------------
+
+def _decimal(x: float) -> Fraction:
+    """The decimal a stored float prints as (``1.8`` → 9/5): the number the user wrote."""
+    return Fraction(repr(float(x)))
+
+
+def _exact_laplacian(topologies: SwitchingTopologies, k: int) -> np.ndarray:
+    # kang2025 / stability.switching_topologies: L_ij = −a_ij between followers, L_ii = Σ_j |a_ij|
+    # over all of follower i's neighbours, leaders included (= Network.L11, here exactly).
+    net = topologies.networks[k]
+    nf = net.n_followers
+    a = net.adjacency
+    L = rational_zeros(nf, nf)
+    for i in range(nf):
+        for j in range(a.shape[1]):
+            if j != i and a[i, j] != 0:
+                w = _decimal(a[i, j])
+                L[i, i] += abs(w)
+                if j < nf:
+                    L[i, j] = -w
+    return L
+
+
+def _blocks(top_left, top_right, bottom_right) -> np.ndarray:
+    n = top_left.shape[0]
+    out = rational_zeros(2 * n, 2 * n)
+    out[:n, :n], out[:n, n:], out[n:, :n], out[n:, n:] = top_left, top_right, top_right.T, bottom_right
+    return out
+
+
+def _exact_xi(L: np.ndarray, alpha: Fraction, beta: Fraction) -> dict[str, np.ndarray]:
+    """``Ξσ, Ξ̆σ, Ξ̄σ, Ξ̂σ`` of kang2025 §3.3 (the blocks of :func:`stability.kang2025_xi.xi_matrices`)."""
+    L2 = rational_matmul(L, L)
+    zero = rational_zeros(*L.shape)
+    return {
+        "Xi": _blocks(2 * alpha * beta * L2, alpha * L, beta * L),
+        "XiBreve": _blocks(alpha**2 * L2, zero, beta**2 * L2 - alpha * L),
+        "XiBar": _blocks(L2, zero, L2),
+        "XiHat": _blocks(alpha**2 * L2, alpha * beta * L2, beta**2 * L2),
+    }
+
+
+def _combination(name: str, parts: list[tuple[Fraction, np.ndarray]], meaning: str) -> MatrixCondition:
+    """``Σ c·M ≻ 0`` for constant symmetric ``M``: each part is the term ``(c/2)·He(M·I)``."""
+    size = parts[0][1].shape[0]
+    identity = rational_identity(size)
+    terms = tuple(Term(None, M, identity, hermitian=True, scale=c / 2) for c, M in parts)
+    return MatrixCondition(name, size, terms, "positive", meaning)
+
+
+def exact_conditions(spec: BipartiteSwitchingSpec, stated: Mapping[str, float]) -> tuple[MatrixCondition, ...]:
+    """The exact conditions that prove the stated ``Ξ0 … Ξ3`` and ``Ξ_λ`` (module docstring of
+    :mod:`lmi_design.designs.bipartite_switching`).
+
+    Parameters
+    ----------
+    spec : BipartiteSwitchingSpec
+    stated : mapping
+        ``Xi0``, ``Xi1``, ``Xi2``, ``Xi3``, ``Xi_lambda_min`` (floats, read as their decimals).
+    """
+    p = spec.parameters
+    alpha, beta = _decimal(p.alpha), _decimal(p.beta)
+    c = {key: _decimal(stated[key]) for key in STATED}
+    names = spec.topologies.names
+    mats = [_exact_xi(_exact_laplacian(spec.topologies, k), alpha, beta) for k in range(len(names))]
+    size = mats[0]["Xi"].shape[0]
+    identity = rational_identity(size)
+    out = []
+    for k, (name, m) in enumerate(zip(names, mats)):
+        one = Fraction(1)
+        out += [
+            _combination(f"Xi>0 {name}", [(one, m["Xi"])],
+                         f"Ξσ ≻ 0 in topology {k + 1} ({name}): V1 is positive definite (kang2025 (33)-(35))"),
+            _combination(f"Xi_lambda_min {name}", [(one, m["Xi"]), (-c["Xi_lambda_min"], identity)],
+                         "Ξσ − Ξ_λ·I ≻ 0: λmin(Ξσ) > bounds.Xi_lambda_min (turns the residual set of V into "
+                         "bounds.eta_residual)"),
+            _combination(f"Xi1 {name}", [(one, m["XiBreve"]), (-c["Xi1"], m["Xi"])],
+                         "Ξ̆σ − Ξ1·Ξσ ≻ 0: λmin(Ξσ⁻¹Ξ̆σ) > bounds.Xi1, so V̇1a ≤ −2Ξ1V1 (kang2025 (40)-(41))"),
+            _combination(f"Xi2 {name}", [(one, m["XiBar"]), (-c["Xi2"], m["Xi"])],
+                         "Ξ̄σ − Ξ2·Ξσ ≻ 0: λmin(Ξσ⁻¹Ξ̄σ) > bounds.Xi2 (kang2025 (47))"),
+            _combination(f"Xi3 {name}", [(c["Xi3"], m["Xi"]), (-one, m["XiHat"])],
+                         "Ξ3·Ξσ − Ξ̂σ ≻ 0: λmax(Ξσ⁻¹Ξ̂σ) < bounds.Xi3 (kang2025 (57))"),
+        ]
+    for i, (name_i, mi) in enumerate(zip(names, mats)):
+        for j, (name_j, mj) in enumerate(zip(names, mats)):
+            if i != j:
+                out.append(_combination(
+                    f"Xi0 {name_i}->{name_j}", [(c["Xi0"], mi["Xi"]), (Fraction(-1), mj["Xi"])],
+                    f"Ξ0·Ξi − Ξj ≻ 0: λmax(Ξi⁻¹Ξj) < bounds.Xi0, the jump of V1 at a switch {name_i} → {name_j} "
+                    "(kang2025 (63), Lemma 3)"))
+    return tuple(out)
+
+
+# ---------------------------------------------------------------------------
+# Stated constants and what follows from them
+# ---------------------------------------------------------------------------
+
+def _directed(value: float, up: bool, *, digits: int = DIGITS, steps: int = 0) -> float:
+    """``value`` padded by ``_PAD`` and rounded to ``digits`` significant digits, up or down, then
+    moved ``steps`` more units of the last digit in the same direction.
+
+    Examples
+    --------
+    >>> _directed(10.167251835154635, True), _directed(0.39388356462781515, False)
+    (10.1673, 0.393883)
+    >>> _directed(2.0, True), _directed(2.0, False), _directed(2.0, False, steps=1)
+    (2.00001, 1.99999, 1.99998)
+    """
+    padded = value + (_PAD * abs(value) if up else -_PAD * abs(value))
+    if padded == 0:
+        padded = 1e-300 if up else -1e-300
+    d = Decimal(repr(padded))
+    quantum = Decimal(1).scaleb(d.adjusted() - (digits - 1))
+    rounded = d.quantize(quantum, rounding=ROUND_CEILING if up else ROUND_FLOOR)
+    rounded += (quantum if up else -quantum) * steps
+    return float(rounded)
+
+
+def float_constants(result: Theorem1Result, topologies: SwitchingTopologies) -> dict[str, float]:
+    """The float64 constants of ``result`` and ``min_σ λmin(Ξσ)``."""
+    c, p = result.constants, result.parameters
+    lam = min(float(np.linalg.eigvalsh(xi_matrices(L, p.alpha, p.beta).xi)[0]) for L in topologies.laplacians)
+    return {"Xi0": c.xi0, "Xi1": c.xi1, "Xi2": c.xi2, "Xi3": c.xi3, "Xi_lambda_min": lam}
+
+
+def stated_from(constants: Mapping[str, float], steps: Mapping[str, int]) -> dict[str, float]:
+    """The stated constants: each float constant rounded to its safe side, ``steps`` extra units out."""
+    return {key: _directed(constants[key], up, steps=steps.get(key, 0)) for key, up in STATED.items()}
+
+
+def comparison_from_constants(p: BipartiteControlParameters, n_followers: int, *, Xi0: float, Xi1: float,
+                              Xi2: float, Xi3: float) -> ComparisonInequality:
+    """``V̇ ≤ −d1V − d2V^a − d3V^b + d4``, ``V(t_s) ≤ Ξ0V(t_s⁻)`` from given constants (derivation (S6)).
+
+    The formulas of :func:`stability.kang2025_theorem.check_theorem1` (which computes its own
+    constants): ``d1 = min(Ξ1, ρ)``, ``d2 = min(κa(2Ξ2)^a, κ5(2ν)^a)``,
+    ``d3 = 2^(1−b) N^(1−b) min(2κbΞ2^b, κ6(2ν)^b)``,
+    ``d4 = 2^a κ5 N θmax^(2a) + 2^(2b−1) κ6 N θmax^(2b) + Ξ3/(2Ξ1) N ϵmax² + ρ/(2ν) N θmax²``.
+    Every ``d_k`` is monotone in the constants in the direction the stated roundings take, so safe
+    constants give a valid (weaker) inequality.  Needs ``Ξ1 > 0``.
+    """
+    a, b, nu, rho, n = p.a, p.b, p.nu, p.rho, n_followers
+    ka, kb, k5, k6, th, ep = p.kappa_a, p.kappa_b, p.kappa5, p.kappa6, p.theta_max, p.epsilon_max
+    d1 = min(Xi1, rho)
+    d2 = min(ka * (2 * Xi2) ** a, k5 * (2 * nu) ** a)
+    d3 = 2 ** (1 - b) * n ** (1 - b) * min(2 * kb * Xi2**b, k6 * (2 * nu) ** b)
+    d4 = (2**a * k5 * n * th ** (2 * a) + 2 ** (2 * b - 1) * k6 * n * th ** (2 * b)
+          + Xi3 / (2 * Xi1) * n * ep**2 + rho / (2 * nu) * n * th**2)
+    return ComparisonInequality(d1, d2, d3, d4, a, b, Xi0, p.dwell_time, p.chi)
+
+
+def _with(check: ConditionCheck, values: Mapping[str, float], ok: bool) -> ConditionCheck:
+    return ConditionCheck(check.name, check.expression, values, "holds" if ok else "fails", check.source,
+                          check.stated, check.required)
+
+
+def stated_conditions(result: Theorem1Result, stated: Mapping[str, float] | None) -> tuple[ConditionCheck, ...]:
+    """The Theorem 1 conditions of ``result`` with the constant-dependent ones re-evaluated at the
+    stated (safe-side) constants: ``xi_breve_positive`` (``Ξ1 > 0``), ``rho``, ``kappa_a``,
+    ``kappa_b``, ``dwell_time``.  A ``dwell_time`` verdict "holds" is then proved.
+    """
+    if stated is None:
+        return result.conditions
+    p = result.parameters
+    out = []
+    for check in result.conditions:
+        v = dict(check.values)
+        if check.name == "xi_breve_positive":
+            v["Xi1"] = stated["Xi1"]
+            check = _with(check, v, stated["Xi1"] > 0)
+        elif check.name == "rho":
+            v["Xi1"] = stated["Xi1"]
+            check = _with(check, v, p.rho >= stated["Xi1"])
+        elif check.name == "kappa_a":
+            lhs, rhs = p.kappa_a * stated["Xi2"] ** p.a, p.nu**p.a * p.kappa5
+            check = _with(check, {"kappa_a*Xi2^a": lhs, "nu^a*kappa5": rhs, "Xi2": stated["Xi2"]}, lhs <= rhs)
+        elif check.name == "kappa_b":
+            lhs, rhs = 2 ** (1 - p.b) * p.kappa_b * stated["Xi2"] ** p.b, p.nu**p.b * p.kappa6
+            check = _with(check, {"2^(1-b)*kappa_b*Xi2^b": lhs, "nu^b*kappa6": rhs, "Xi2": stated["Xi2"]},
+                          lhs <= rhs)
+        elif check.name == "dwell_time":
+            d1 = min(stated["Xi1"], p.rho)
+            tmin = math.log(stated["Xi0"]) / d1 if d1 > 0 else math.inf
+            check = _with(check, {"T_c": p.dwell_time, "ln(Xi0)/d1": tmin, "Xi0": stated["Xi0"], "d1": d1},
+                          p.dwell_time > tmin)
+        out.append(check)
+    return tuple(out)
+
+
+def derived_bounds(spec: BipartiteSwitchingSpec, stated: Mapping[str, float]
+                   ) -> tuple[dict, ComparisonInequality | None, SwitchedSettlingTime | None]:
+    """``Tc_min``, ``Tf_max``, the residual sets and ``eta_residual`` from the stated constants
+    (``None`` where undefined: ``Ξ1 ≤ 0``, or ``T_c ≤ Tc_min``)."""
+    p = spec.parameters
+    bounds: dict[str, float | None] = {key: stated[key] for key in STATED}
+    bounds.update(Tc_min=None, Tf_max=None, V_residual=None, V_residual_before_switch=None, eta_residual=None)
+    if not stated["Xi1"] > 0:
+        return bounds, None, None
+    comparison = comparison_from_constants(p, spec.topologies.n_followers, Xi0=stated["Xi0"], Xi1=stated["Xi1"],
+                                           Xi2=stated["Xi2"], Xi3=stated["Xi3"])
+    bounds["Tc_min"] = comparison.dwell_time_min
+    if not p.dwell_time > comparison.dwell_time_min:
+        return bounds, comparison, None
+    c = comparison
+    settling = switched_fixed_time_bound(c.d1, c.d2, c.d3, c.d4, c.iota, c.j, mu=c.mu, Tc=p.dwell_time, chi=c.chi)
+    bounds.update(Tf_max=settling.bound, V_residual=settling.residual,
+                  V_residual_before_switch=settling.residual_before_switch)
+    if stated["Xi_lambda_min"] > 0:
+        # V ≥ V1 = ½ηᵀ(Ξσ⊗I)η ≥ ½ Ξ_λ ‖η‖²
+        bounds["eta_residual"] = math.sqrt(2 * settling.residual / stated["Xi_lambda_min"])
+    return bounds, comparison, settling
