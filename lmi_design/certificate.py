@@ -111,9 +111,12 @@ def compute_digest(content: Mapping[str, Any]) -> str:
 class Certificate:
     """A certificate's content (all fields JSON-ready plain data).
 
-    Build one with :meth:`create`; read one with :func:`read_certificate`.
-    The mappings are deep-copied in and out, so a certificate object never
-    changes after creation.
+    Build one with :meth:`create`; read one with :func:`read_certificate`;
+    change one with :meth:`replace` (which recomputes the digest). The
+    mappings are deep-copied in, but the fields are plain dicts and lists:
+    editing them in place does not update the digest, so
+    :func:`~lmi_design.verify.verify` refutes such a certificate
+    ("digest does not match content").
     """
 
     design: str

@@ -146,3 +146,13 @@ def test_every_stored_number_is_rechecked(certificate: Certificate) -> None:
 def test_unknown_design_is_refuted(certificate: Certificate) -> None:
     report = verify(certificate.replace(design="no-such-design"))
     assert report.verdict.value == "REFUTED"
+
+
+def test_in_place_edit_is_refuted_by_verify() -> None:
+    # The fields are plain data: an in-place edit is possible, but the digest no longer matches.
+    spec = DelayStabilitySpec.from_dict({"system": {"A": [[-2.0, 0.0], [0.0, -0.9]],
+                                                    "Ad": [[-1.0, 0.0], [-1.0, -1.0]], "h": 1.0}})
+    edited = design(spec)
+    edited.problem["system"]["h"] = [4.5]
+    report = verify(edited)
+    assert report.verdict.value == "REFUTED" and "digest" in report.message
