@@ -352,7 +352,8 @@ class _Loop:
         self.index = self.scenario.topology_index(t)
 
 
-def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 0.01, t_end: float = 18.0) -> BipartiteRun:
+def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 0.01, t_end: float = 18.0,
+                       record_every: int = 1) -> BipartiteRun:
     """Integrate a kang2025 scenario by RK4 and derive its signals.
 
     Parameters
@@ -362,6 +363,8 @@ def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 0.01, t_end: 
         Step; ``T_c`` must be an integer multiple of it (switching instants on the grid).
     t_end : float
         Horizon (kang2025 Table 5: three dwell intervals of 6 s).
+    record_every : int
+        Record every k-th node (small steps for the stiff fixed-time terms, fewer samples kept).
 
     Returns
     -------
@@ -381,7 +384,7 @@ def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 0.01, t_end: 
     loop = _Loop(scenario)
     N, n, m = scenario.n_followers, scenario.n, scenario.rbf.neurons
     z0 = np.concatenate([scenario.p0.ravel(), scenario.v0.ravel(), np.zeros(N * m * n)])
-    options = SimulationOptions(dt=dt, t_end=t_end)
+    options = SimulationOptions(dt=dt, t_end=t_end, record_every=record_every)
     trajectory = simulate(loop, z0, options=options, on_step=loop.on_step,
                           metadata={"scenario": "bipartite-switching", "dwell_time": scenario.dwell_time,
                                     "topologies": len(scenario.topologies), "n_followers": N, "n": n})
