@@ -374,6 +374,20 @@ def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 0.01, t_end: 
     ------
     SpecError
         If ``T_c/dt`` is not an integer (field ``dt``) or an engine option is invalid.
+
+    Examples
+    --------
+    One cooperative follower hearing one stationary leader at the origin, no uncertainty:
+
+    >>> net = Network.from_edges([[1, 2, 1.0]], n_followers=1, n_leaders=1)
+    >>> gains = BipartiteGains(alpha=1.0, beta=2.0, a=0.5, b=1.5, kappa=(0.1, 0.1, 0.1, 0.1, 0.01, 0.01),
+    ...                        nu=1.0, rho=1.0, sign_gain=0.0)
+    >>> s = BipartiteScenario(topologies=(net,), dwell_time=1.0, gains=gains, rbf=kang2025_rbf(),
+    ...                       amplitude=np.zeros((1, 2)), frequency=np.zeros((1, 2)),
+    ...                       p0=[[1.0, -1.0], [0.0, 0.0]], v0=np.zeros((2, 2)), leader_input=lambda t: np.zeros(2))
+    >>> run = simulate_bipartite(s, dt=0.001, t_end=10.0, record_every=1000)
+    >>> bool(np.abs(run.p_error[-1]).max() < 1e-2), run.topology.tolist()[:3]
+    (True, [0, 0, 0])
     """
     if not isinstance(scenario, BipartiteScenario):
         raise SpecError("scenario", f"expected a BipartiteScenario, got {type(scenario).__name__}")
