@@ -27,9 +27,9 @@ every RK4 stage of a step sees the topology of the step's start and the derivati
 switching node is the right-hand one.
 
 The bipartite containment errors (23)–(24) are ``p̃ = Y(p + L⁻¹L_l p_0)``, ``ṽ`` likewise, with
-``Y`` the followers' faction signs (the gauge that makes the signed graph cooperative, leaders +1),
-``L`` the signed follower Laplacian (``L_ii = Σ_j |a_ij|`` over all neighbours, ``L_ij = −a_ij``) and
-``L_l = −A_{FL}``.
+``Y`` the followers' faction signs (:func:`stability.switching_topologies.faction_gauge`), ``L`` and
+``L_l`` the follower blocks ``Network.L11``, ``Network.L12`` of the signed Laplacian
+(``L_ii = Σ_j |a_ij|`` over all neighbours, ``L_ij = −a_ij``, ``L_l = −A_{FL}``).
 """
 
 from __future__ import annotations
@@ -41,9 +41,9 @@ from typing import Callable
 import numpy as np
 
 from sims.engine import SimulationOptions, Trajectory, simulate
-from stability.balance import structural_balance
-from stability.errors import DimensionError, GraphError, SpecError
+from stability.errors import DimensionError, SpecError
 from stability.network import Network
+from stability.switching_topologies import faction_gauge
 
 __all__ = [
     "BipartiteGains",
@@ -52,8 +52,6 @@ __all__ = [
     "BipartiteRun",
     "kang2025_rbf",
     "kang2025_leader_input",
-    "signed_laplacian_blocks",
-    "faction_signs",
     "simulate_bipartite",
 ]
 
@@ -167,36 +165,6 @@ def kang2025_leader_input(t: float, n: int = 2) -> np.ndarray:
     return np.array([0.3] + [0.4] * (n - 1)) * math.sin(t / 2.0)
 
 
-def signed_laplacian_blocks(network: Network) -> tuple[np.ndarray, np.ndarray]:
-    """``(L, L_l)``: ``L_ii = Σ_j |a_ij|`` over all neighbours, ``L_ij = −a_ij`` among followers,
-    ``L_l = −A_FL`` (so that ``w = (L ⊗ I)p + (L_l ⊗ I)p_0``, kang2025 (16))."""
-    A = np.asarray(network.adjacency, dtype=float)
-    N = network.n_followers
-    L = -A[:N, :N].copy()
-    np.fill_diagonal(L, np.abs(A[:N]).sum(axis=1))
-    return L, -A[:N, N:]
-
-
-def faction_signs(network: Network) -> np.ndarray:
-    """``Y`` of kang2025 §2.2 for the followers (+1 with the leaders, −1 against), from structural balance.
-
-    Raises
-    ------
-    GraphError
-        If the signed graph is not structurally balanced (naming a negative cycle).
-    """
-    result = structural_balance(network)
-    if not result.balanced:
-        raise GraphError(f"the signed graph is not structurally balanced: negative cycle through agents "
-                         f"{list(result.negative_cycle)}")
-    gauge = np.asarray(result.gauge, dtype=float)
-    N = network.n_followers
-    leaders = gauge[N:]
-    if leaders.size and not np.all(leaders == leaders[0]):
-        raise GraphError("the leaders are in different factions; kang2025 needs every leader in one (Y_l = I)")
-    return gauge[:N] * (leaders[0] if leaders.size else 1.0)
-
-
 @dataclass(frozen=True, kw_only=True)
 class BipartiteScenario:
     """Agents, topologies and protocol of one kang2025 run.
@@ -256,8 +224,15 @@ class BipartiteScenario:
         if n < 2:
             raise DimensionError("p0", f"expected at least 2 coordinates (g uses p_iy), got {n}")
         object.__setattr__(self, "p0", p0)
-        blocks = tuple(signed_laplacian_blocks(t) + (faction_signs(t),) for t in topologies)
-        object.__setattr__(self, "_blocks", blocks)
+        # per topology: L, L_l (Network.L11, L12: L_ii = Σ_j |a_ij|, L_ij = −a_ij), Y of the followers
+        # (stability.switching_topologies checks balance, reachability, undirected follower links) and the
+        # hull weights L⁻¹L_l, constant on a dwell interval.
+        blocks = []
+        for k, topology in enumerate(topologies):
+            L, L_l = topology.L11, topology.L12
+            Y = faction_gauge(topology, f"topologies[{k}]")[:N]
+            blocks.append((L, L_l, Y, np.linalg.solve(L, L_l)))
+        object.__setattr__(self, "_blocks", tuple(blocks))
 
     @property
     def n_followers(self) -> int:
@@ -273,8 +248,8 @@ class BipartiteScenario:
         """Index of the topology active on ``[k T_c, (k+1) T_c)`` containing ``t`` (cyclic)."""
         return int(math.floor(t / self.dwell_time + 1e-9)) % len(self.topologies)
 
-    def blocks(self, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(L, L_l, Y)`` of topology ``index``."""
+    def blocks(self, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(L, L_l, Y, L⁻¹L_l)`` of topology ``index``."""
         return self._blocks[index]
 
 
@@ -323,7 +298,7 @@ class _Loop:
         s, g = self.scenario, self.scenario.gains
         p, v, theta = self.unpack(z)
         N = self.N
-        L, L_l, _ = s.blocks(self.index)
+        L, L_l, _, _ = s.blocks(self.index)
         w = L @ p[:N] + L_l @ p[N:]
         sv = L @ v[:N] + L_l @ v[N:]
         phi = g.alpha * w + g.beta * sv
@@ -416,11 +391,9 @@ def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 0.01, t_end: 
         loop.index = scenario.topology_index(float(t))
         pk, vk, uk, _, estimate = loop.parts(float(t), z)
         p[k], v[k], theta[k] = pk, vk, loop.unpack(z)[2]
-        L, L_l, Y = scenario.blocks(loop.index)
-        target_p = np.linalg.solve(L, L_l @ pk[N:])
-        target_v = np.linalg.solve(L, L_l @ vk[N:])
-        p_error[k] = Y[:, None] * (pk[:N] + target_p)
-        v_error[k] = Y[:, None] * (vk[:N] + target_v)
+        _, _, Y, weights = scenario.blocks(loop.index)
+        p_error[k] = Y[:, None] * (pk[:N] + weights @ pk[N:])
+        v_error[k] = Y[:, None] * (vk[:N] + weights @ vk[N:])
         topology[k] = loop.index
         nn_error[k] = loop.uncertainty(pk[:N], vk[:N]) - estimate
         control[k] = uk

@@ -45,6 +45,7 @@ from stability.errors import DimensionError, GraphError, SpecError
 from stability.network import Network, _label
 
 __all__ = [
+    "faction_gauge",
     "KANG2025_TOPOLOGIES",
     "SwitchingTopologies",
     "load_topologies",
@@ -119,8 +120,24 @@ def _components(sign: np.ndarray) -> list[list[int]]:
     return out
 
 
-def _check_topology(net: Network, where: str) -> np.ndarray:
-    """Run the per-topology checks; return the full gauge (leaders +1)."""
+def faction_gauge(net: Network, where: str = "network") -> np.ndarray:
+    """The gauge ``Y`` of one signed topology (followers then leaders, leaders +1), after kang2025's checks.
+
+    Checks: undirected follower links, at least one leader, structural balance (the odd cycle is
+    named), every follower reached by a leader (Assumption 2), every leader in one camp, and
+    ``L ≻ 0``; errors start with ``where``.
+
+    Raises
+    ------
+    GraphError
+        Naming the asymmetric follower pair, the odd cycle, the unreachable follower or the leaders.
+
+    Examples
+    --------
+    >>> net = Network.from_edges([[1, 2, -1.0], [2, 1, -1.0], [1, 3, 1.0]], n_followers=2, n_leaders=1)
+    >>> faction_gauge(net).tolist()
+    [1.0, -1.0, 1.0]
+    """
     nf = net.n_followers
     a = net.adjacency
     # kang2025 Definition 2 / the proof's symmetric L: follower links undirected, a_ij = a_ji
@@ -255,7 +272,7 @@ class SwitchingTopologies:
                     f"expected {first.n_followers} followers and {first.n_leaders} leaders (as "
                     f"topology 1), got {net.n_followers} and {net.n_leaders}",
                 )
-        gauges = [_check_topology(net, f"topology {k + 1} ({names[k]})")
+        gauges = [faction_gauge(net, f"topology {k + 1} ({names[k]})")
                   for k, net in enumerate(nets)]
         nf = first.n_followers
         for k in range(1, len(nets)):

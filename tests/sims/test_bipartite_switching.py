@@ -14,14 +14,13 @@ import pytest
 from sims.bipartite_switching import (
     BipartiteGains,
     BipartiteScenario,
-    faction_signs,
     kang2025_leader_input,
     kang2025_rbf,
-    signed_laplacian_blocks,
     simulate_bipartite,
 )
 from stability.errors import DimensionError, GraphError, SpecError
 from stability.network import Network
+from stability.switching_topologies import faction_gauge
 
 
 def _undirected(links):
@@ -100,19 +99,21 @@ def test_switching_follows_the_dwell_time() -> None:
 def test_errors_vanish_at_the_hull_points() -> None:
     s = scenario()
     for index in range(2):
-        L, L_l, Y = s.blocks(index)
+        L, L_l, Y, weights = s.blocks(index)
         leaders = s.p0[8:]
         followers = -np.linalg.solve(L, L_l @ leaders)  # w = 0: each follower at its hull point
         assert np.allclose(L @ followers + L_l @ leaders, 0.0)
         # cooperative followers inside the leaders' hull, antagonistic ones inside the mirrored hull
         W = -Y[:, None] * np.linalg.solve(L, L_l)
         assert np.all(W > -1e-12) and np.allclose(W.sum(axis=1), 1.0)
-    assert faction_signs(s.topologies[0]).tolist() == [1, 1, 1, 1, -1, -1, -1, -1]
+        assert np.allclose(weights, np.linalg.solve(L, L_l))
+    assert faction_gauge(s.topologies[0])[:8].tolist() == [1, 1, 1, 1, -1, -1, -1, -1]
 
 
 def test_signed_laplacian_blocks() -> None:
+    # kang2025's L and L_l are the follower blocks of the signed Laplacian (|a_ij| degrees)
     net = Network.from_edges([[1, 2, -2.0], [2, 1, -2.0], [1, 3, 1.0], [2, 3, -0.5]], n_followers=2, n_leaders=1)
-    L, L_l = signed_laplacian_blocks(net)
+    L, L_l = net.L11, net.L12
     assert L.tolist() == [[3.0, 2.0], [2.0, 2.5]]
     assert L_l.tolist() == [[-1.0], [0.5]]
 
@@ -128,5 +129,6 @@ def test_validation_names_the_field() -> None:
         simulate_bipartite(scenario(dwell_time=0.055), dt=0.01, t_end=0.1)
     unbalanced = _undirected([(1, 2, 1.0), (2, 3, -1.0), (3, 1, 1.0)]) + [[1, 4, 1.0]]
     net = Network.from_edges(unbalanced, n_followers=3, n_leaders=1)
-    with pytest.raises(GraphError, match="negative cycle"):
-        faction_signs(net)
+    with pytest.raises(GraphError, match="cycle follower"):
+        scenario(topologies=(net,), amplitude=np.zeros((3, 2)), frequency=np.zeros((3, 2)),
+                 p0=np.zeros((4, 2)), v0=np.zeros((4, 2)))
