@@ -40,6 +40,7 @@ from typing import Callable
 
 import numpy as np
 
+from sims._arrays import state_array
 from sims.engine import SimulationOptions, Trajectory, simulate
 from stability.errors import DimensionError, SpecError
 from stability.network import Network
@@ -212,18 +213,12 @@ class BipartiteScenario:
         if p0.ndim != 2 or p0.shape[0] != agents:
             raise DimensionError("p0", f"expected shape ({agents}, n), got {p0.shape}")
         n = p0.shape[1]
-        for name, shape in (("v0", (agents, n)), ("amplitude", (N, n)), ("frequency", (N, n))):
-            value = np.array(getattr(self, name), dtype=float)
-            if value.shape != shape:
-                raise DimensionError(name, f"expected shape {shape}, got {value.shape}")
-            if not np.all(np.isfinite(value)):
-                raise SpecError(name, "expected finite values, found NaN or inf")
-            object.__setattr__(self, name, value)
-        if not np.all(np.isfinite(p0)):
-            raise SpecError("p0", "expected finite values, found NaN or inf")
         if n < 2:
             raise DimensionError("p0", f"expected at least 2 coordinates (g uses p_iy), got {n}")
-        object.__setattr__(self, "p0", p0)
+        for name, shape, rows in (("p0", (agents, n), "one row per agent"), ("v0", (agents, n), "one row per agent"),
+                                  ("amplitude", (N, n), "one row per follower"),
+                                  ("frequency", (N, n), "one row per follower")):
+            object.__setattr__(self, name, state_array(name, getattr(self, name), shape, rows=rows))
         # per topology: L, L_l (Network.L11, L12: L_ii = Σ_j |a_ij|, L_ij = −a_ij), Y of the followers
         # (stability.switching_topologies checks balance, reachability, undirected follower links) and the
         # hull weights L⁻¹L_l, constant on a dwell interval.

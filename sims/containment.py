@@ -50,6 +50,7 @@ from numpy.typing import ArrayLike
 
 from lmi_design.containment import ContainmentPlant
 from lmi_design.lkf import real_matrix
+from sims._arrays import state_array
 from sims.engine import Lookup, RightHandSide, SimulationOptions, Trajectory, simulate
 from sims.hull import hull_distances
 from sims.metrics import settling_time
@@ -118,19 +119,6 @@ def default_step(delays: tuple[float, ...] | list[float], *, target: float = _TA
         if all(abs(h / dt - round(h / dt)) <= 1e-9 * max(1.0, h / dt) for h in delays):
             return dt
     return h_min / first
-
-
-def _state_array(field_name: str, value: ArrayLike, shape: tuple[int, int]) -> np.ndarray:
-    try:
-        array = np.array(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise SpecError(field_name, f"expected a real array, got {value!r}") from exc
-    if array.shape != shape:
-        raise DimensionError(field_name, f"expected shape {shape} (one row per agent), got {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise SpecError(field_name, "expected finite values, found NaN or inf")
-    array.setflags(write=False)
-    return array
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -204,9 +192,9 @@ class ContainmentScenario:
         N = plant.network.n_agents
         object.__setattr__(self, "G1", real_matrix("gains.G1", self.G1, rows=m, cols=n))
         object.__setattr__(self, "G2", real_matrix("gains.G2", self.G2, rows=n, cols=q))
-        object.__setattr__(self, "x0", _state_array("x0", self.x0, (N, n)))
+        object.__setattr__(self, "x0", state_array("x0", self.x0, (N, n)))
         phi0 = np.zeros((M, n)) if self.phi0 is None else self.phi0
-        object.__setattr__(self, "phi0", _state_array("phi0", phi0, (M, n)))
+        object.__setattr__(self, "phi0", state_array("phi0", phi0, (M, n)))
         if self.observer not in _OBSERVERS:
             raise SpecError("observer", f"expected one of {list(_OBSERVERS)}, got {self.observer!r}")
         if self.uncertainty is not None:
