@@ -24,14 +24,15 @@ import numpy as np
 
 from sims.containment import ContainmentRun, ContainmentScenario, containment_metrics, simulate_containment, \
     zhou2025_uncertainty
+from sims.containment_lyapunov import linear_part, lyapunov_trace
 from sims.containment_plots import (
     plot_containment_error,
     plot_hull_comparison,
     plot_hull_distance,
+    plot_lyapunov,
     plot_observer_error,
     plot_snapshots,
 )
-from sims.containment_lyapunov import linear_part, lyapunov_trace, plot_lyapunov
 from sims.record import write_run
 from stability.errors import SpecError
 

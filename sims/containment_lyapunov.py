@@ -25,12 +25,9 @@ uncertainty switched on the statement is ``V̇ + 2αV ≤ γ‖d‖²`` instead.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
-
-import dataclasses
-import os
-from pathlib import Path
 
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
@@ -38,7 +35,7 @@ from scipy.integrate import cumulative_trapezoid
 from sims.containment import ContainmentRun, ContainmentScenario
 from stability.errors import SpecError
 
-__all__ = ["LyapunovTrace", "error_coordinates", "linear_part", "lyapunov_trace", "plot_lyapunov"]
+__all__ = ["LyapunovTrace", "error_coordinates", "linear_part", "lyapunov_trace"]
 
 
 @dataclass(frozen=True)
@@ -166,24 +163,3 @@ def lyapunov_trace(certificate: Any, run: ContainmentRun) -> LyapunovTrace:
 def linear_part(scenario: ContainmentScenario) -> ContainmentScenario:
     """The scenario without uncertainty (``H ≡ 0``) and without the nonlinearity (``g ≡ 0``)."""
     return dataclasses.replace(scenario, uncertainty=None, nonlinearity=np.zeros_like)
-
-
-def plot_lyapunov(trace: LyapunovTrace, path: str | os.PathLike, *, title: str = "certificate's LKF along the run"
-                  ) -> Path:
-    """``V(t)`` and ``e^{2αt}V(t)`` (log scale), with the functional's three parts."""
-    from sims.containment_plots import _figure, _save
-
-    figure = _figure()
-    axes = figure.subplots()
-    positive = lambda values: np.where(values > 0, values, np.nan)  # noqa: E731 - log axis
-    axes.semilogy(trace.t, positive(trace.value), label="V(t)", color="k")
-    axes.semilogy(trace.t, positive(np.exp(2 * trace.decay * trace.t) * trace.value), label="e^{2αt} V(t)",
-                  color="k", linestyle="--")
-    for values, label in ((trace.quadratic, "βᵀPβ"), (trace.single_integrals, "S terms"),
-                          (trace.double_integrals, "R terms")):
-        axes.semilogy(trace.t, positive(values), label=label, linewidth=0.8)
-    axes.set_xlabel("t")
-    axes.set_ylabel("value")
-    axes.set_title(title)
-    axes.legend(fontsize=8)
-    return _save(figure, path)

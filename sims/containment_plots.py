@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -29,11 +29,15 @@ from sims.containment import ContainmentRun
 from sims.record import atomic_write
 from stability.errors import SpecError
 
+if TYPE_CHECKING:  # the trace's module imports nothing from here; only the annotation needs it
+    from sims.containment_lyapunov import LyapunovTrace
+
 __all__ = [
     "plot_containment_error",
     "plot_containment_figures",
     "plot_hull_comparison",
     "plot_hull_distance",
+    "plot_lyapunov",
     "plot_observer_error",
     "plot_snapshots",
 ]
@@ -236,3 +240,23 @@ def plot_containment_figures(run: ContainmentRun, out_dir: str | os.PathLike, *,
         plot_hull_distance(run, folder / f"{prefix}hull_distance.png", threshold=threshold),
         plot_snapshots(run, folder / f"{prefix}snapshots.png", times=times),
     )
+
+
+def plot_lyapunov(trace: LyapunovTrace, path: str | os.PathLike, *, title: str = "certificate's LKF along the run"
+                  ) -> Path:
+    """``V(t)`` and ``e^{2αt}V(t)`` of a :class:`sims.containment_lyapunov.LyapunovTrace` (log scale), with
+    the functional's three parts."""
+    figure = _figure()
+    axes = figure.subplots()
+    positive = lambda values: np.where(values > 0, values, np.nan)  # noqa: E731 - log axis
+    axes.semilogy(trace.t, positive(trace.value), label="V(t)", color="k")
+    axes.semilogy(trace.t, positive(np.exp(2 * trace.decay * trace.t) * trace.value), label="e^{2αt} V(t)",
+                  color="k", linestyle="--")
+    for values, label in ((trace.quadratic, "βᵀPβ"), (trace.single_integrals, "S terms"),
+                          (trace.double_integrals, "R terms")):
+        axes.semilogy(trace.t, positive(values), label=label, linewidth=0.8)
+    axes.set_xlabel("t")
+    axes.set_ylabel("value")
+    axes.set_title(title)
+    axes.legend(fontsize=8)
+    return _save(figure, path)

@@ -19,7 +19,8 @@ from lmi_design.lkf import lyapunov_matrix
 from lmi_design.registry import example_text
 from sims.containment import simulate_containment
 from sims.containment_delay import scenario_from_certificate
-from sims.containment_lyapunov import error_coordinates, linear_part, lyapunov_trace, plot_lyapunov
+from sims.containment_lyapunov import error_coordinates, linear_part, lyapunov_trace
+from sims.containment_plots import plot_lyapunov
 from stability.errors import SpecError
 
 PRINTED_G1 = [[0.0194, 0.0383]]
