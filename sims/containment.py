@@ -56,6 +56,7 @@ from sims.hull import hull_distances
 from sims.metrics import settling_time
 from sims.record import json_ready
 from stability.errors import DimensionError, SpecError
+from stability.network import Network
 
 __all__ = [
     "ContainmentRun",
@@ -63,6 +64,7 @@ __all__ = [
     "containment_metrics",
     "containment_rhs",
     "default_step",
+    "error_vectors",
     "simulate_containment",
     "zhou2025_nonlinearity",
     "zhou2025_uncertainty",
@@ -485,6 +487,25 @@ def _solve(matrix: np.ndarray | scipy.sparse.csr_array, rhs: np.ndarray) -> np.n
     return np.linalg.solve(matrix, rhs)
 
 
+def error_vectors(x: np.ndarray, network: Network) -> tuple[np.ndarray, np.ndarray]:
+    """``(ε, e)`` of every recorded time, each ``(T, M, n)``: ``ε_k = Σ_j a_kj (x_k − x_j)`` and the hull
+    deviation ``e_k = x_k − Σ_i W_ki x_{M+i}``, ``W = −L11⁻¹L12`` (derivation (C3)), from states ``x`` (T, N, n).
+    """
+    T, N, n = x.shape
+    M = network.n_followers
+    by_agent = x.transpose(1, 0, 2).reshape(N, T * n)  # one product for all times
+
+    def per_follower(product: np.ndarray) -> np.ndarray:
+        return product.reshape(M, T, n).transpose(1, 0, 2)
+
+    eps = per_follower(_coupling(network.laplacian[:M]) @ by_agent)
+    # W = −L11⁻¹L12, already checked row-stochastic by the plant; network.containment_weights()
+    # would repeat that check, whose SVD of L11 dominates everything else for 1,000 followers.
+    weights = np.maximum(_solve(_coupling(network.L11), -network.L12), 0.0)
+    deviation = x[:, :M] - per_follower(weights @ by_agent[M:])
+    return eps, deviation
+
+
 def _derived(scenario: ContainmentScenario, trajectory: Trajectory) -> dict[str, np.ndarray]:
     plant = scenario.plant
     network = plant.network
@@ -492,18 +513,9 @@ def _derived(scenario: ContainmentScenario, trajectory: Trajectory) -> dict[str,
     T = trajectory.t.shape[0]
     x = trajectory.x[:, :N * n].reshape(T, N, n)
     phi = trajectory.x[:, N * n:].reshape(T, M, n)
-    by_agent = x.transpose(1, 0, 2).reshape(N, T * n)  # one product for all times
-
-    def per_follower(product: np.ndarray) -> np.ndarray:
-        return product.reshape(M, T, n).transpose(1, 0, 2)
-
     # A diverged run ends with huge states; their norms may overflow, which is reported, not warned.
     with np.errstate(over="ignore", invalid="ignore"):
-        eps = per_follower(_coupling(network.laplacian[:M]) @ by_agent)
-        # W = −L11⁻¹L12, already checked row-stochastic by the plant; network.containment_weights()
-        # would repeat that check, whose SVD of L11 dominates everything else for 1,000 followers.
-        weights = np.maximum(_solve(_coupling(network.L11), -network.L12), 0.0)
-        deviation = x[:, :M] - per_follower(weights @ by_agent[M:])
+        eps, deviation = error_vectors(x, network)
         leaders = x[:, M:]
         spread = np.zeros(T)
         for i in range(1, leaders.shape[1]):  # K − 1 vectorised passes; (T, K, K) could be large

@@ -32,8 +32,9 @@ from typing import Any
 import numpy as np
 from scipy.integrate import cumulative_trapezoid
 
-from sims.containment import ContainmentRun, ContainmentScenario
+from sims.containment import ContainmentRun, ContainmentScenario, error_vectors
 from stability.errors import SpecError
+from stability.network import Network
 
 __all__ = ["LyapunovTrace", "error_coordinates", "linear_part", "lyapunov_trace"]
 
@@ -69,24 +70,20 @@ class LyapunovTrace:
         return float(np.max(np.diff(weighted)) / weighted[0]) if weighted[0] > 0 else 0.0
 
 
-def error_coordinates(run: ContainmentRun, L11: np.ndarray, L12: np.ndarray) -> np.ndarray:
+def error_coordinates(run: ContainmentRun, network: Network) -> np.ndarray:
     """``β(t) = (e, φ̃)`` of every recorded time, stacked follower by follower (shape ``(T, 2Mn)``).
 
     ``e = x_F − (W ⊗ I)x_L`` with ``W = −L11⁻¹L12``, ``ε = (L11 ⊗ I)e``, ``φ̃ = ε − φ``
-    (derivation (C3)), from the run's states.
+    (derivation (C3)), from the run's states, by the same :func:`sims.containment.error_vectors` that
+    gives the run its hull deviations.
     """
-    L11, L12 = np.asarray(L11, dtype=float), np.asarray(L12, dtype=float)
-    M = L11.shape[0]
-    if run.x.shape[1] != M + L12.shape[1] or run.phi.shape[1] != M:
-        raise SpecError("run", f"expected {M} followers and {L12.shape[1]} leaders, got states of shape "
+    M = network.n_followers
+    if run.x.shape[1] != network.n_agents or run.phi.shape[1] != M:
+        raise SpecError("run", f"expected {M} followers and {network.n_leaders} leaders, got states of shape "
                                f"{run.x.shape} and observers {run.phi.shape}")
-    W = -np.linalg.solve(L11, L12)
-    followers, leaders = run.x[:, :M, :], run.x[:, M:, :]
-    e = followers - np.einsum("kl,tli->tki", W, leaders)
-    eps = np.einsum("kj,tji->tki", L11, e)
-    observer_error = eps - run.phi
+    eps, e = error_vectors(run.x, network)
     T = run.t.size
-    return np.concatenate([e.reshape(T, -1), observer_error.reshape(T, -1)], axis=1)
+    return np.concatenate([e.reshape(T, -1), (eps - run.phi).reshape(T, -1)], axis=1)
 
 
 def _window_integral(t: np.ndarray, grid: np.ndarray, integrand: np.ndarray, h: float) -> np.ndarray:
@@ -121,7 +118,7 @@ def lyapunov_trace(certificate: Any, run: ContainmentRun) -> LyapunovTrace:
         raise SpecError("design", f"expected a 'containment-delay' certificate, got {getattr(certificate, 'design', None)!r}")
     spec = ContainmentDelaySpec.from_dict(certificate.problem)
     plant = spec.plant
-    beta = error_coordinates(run, plant.network.L11, plant.network.L12)
+    beta = error_coordinates(run, plant.network)
     t = np.asarray(run.t, dtype=float)
     steps = np.diff(t)
     if t[0] != 0.0 or t.size < 3 or not np.allclose(steps, steps[0], rtol=1e-9, atol=0.0):

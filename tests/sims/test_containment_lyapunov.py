@@ -53,7 +53,7 @@ def test_initial_value_closed_form(printed_certificate, linear_run) -> None:
     spec = ContainmentDelaySpec.from_dict(printed_certificate.problem)
     structure = structure_for(spec.plant, spec.options.lyapunov)
     values = printed_certificate.decision
-    beta0 = error_coordinates(linear_run, spec.plant.network.L11, spec.plant.network.L12)[0]
+    beta0 = error_coordinates(linear_run, spec.plant.network)[0]
     size, alpha = beta0.size, spec.options.decay
     matrix = lyapunov_matrix(values, "P", size, structure=structure)
     for i, h in enumerate((spec.plant.tau2, spec.plant.tau1)):
@@ -67,7 +67,7 @@ def test_initial_value_closed_form(printed_certificate, linear_run) -> None:
 
 def test_error_coordinates_are_the_run_hull_deviation(printed_certificate, linear_run) -> None:
     spec = ContainmentDelaySpec.from_dict(printed_certificate.problem)
-    beta = error_coordinates(linear_run, spec.plant.network.L11, spec.plant.network.L12)
+    beta = error_coordinates(linear_run, spec.plant.network)
     M, n = spec.plant.M, spec.plant.n
     e = beta[:, :M * n].reshape(-1, M, n)
     assert np.allclose(np.linalg.norm(e, axis=2), linear_run.hull_deviation, rtol=1e-12, atol=1e-12)
