@@ -30,7 +30,9 @@ bursts near the origin, and the bursts shrink with ``dt`` (tests/sims/test_xiong
 from __future__ import annotations
 
 import enum
+import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -230,8 +232,39 @@ def _input(name: str, value: ArrayLike, shape: tuple[int, ...], rows: str) -> np
     return array
 
 
+def _compensate(compensation: Compensation | Sequence[Compensation], e: np.ndarray, dhat: np.ndarray,
+                lambda_: float) -> np.ndarray:
+    if isinstance(compensation, Compensation):
+        return compensation.term(e, dhat, lambda_)
+    rows = tuple(compensation)
+    if len(rows) != e.shape[0] or not all(isinstance(c, Compensation) for c in rows):
+        raise SpecError("compensation", f"expected a Compensation or one per follower row ({e.shape[0]}), "
+                                        f"got {compensation!r}")
+    # Every compensation is a combination of d̂, s = sign(d̂)sign(e)d̂, E·s and E·d̂ (E = e^{−λ|e|}):
+    # one evaluation of the basis serves all rows.
+    weights = _basis_weights(rows)
+    switched = np.sign(dhat) * np.sign(e) * dhat
+    decay = np.exp(-_lambda(lambda_) * np.abs(e))
+    return (weights[:, 0:1] * dhat + weights[:, 1:2] * switched
+            + decay * (weights[:, 2:3] * switched + weights[:, 3:4] * dhat))
+
+
+#: Coefficients of (d̂, s, E·s, E·d̂) in each compensation (Compensation's docstring).
+_BASIS = {"nbcdc": (1.0, 0.0, 0.0, 0.0), "cdn": (0.0, 1.0, 0.0, 0.0), "acdn": (0.0, 1.0, -1.0, 0.0),
+          "asde": (0.0, 1.0, -1.0, 1.0)}
+
+
+@functools.lru_cache(maxsize=64)
+def _basis_weights(rows: tuple[Compensation, ...]) -> np.ndarray:
+    # A simulation passes the same rows at every stage: build the weights once.
+    weights = np.array([_BASIS[c.value] for c in rows])
+    weights.setflags(write=False)
+    return weights
+
+
 def control(x: ArrayLike, xc: ArrayLike, x1d: ArrayLike, x1d_dot: ArrayLike, dhat: ArrayLike, f: ArrayLike,
-            g: ArrayLike, gains: ControllerGains, compensation: Compensation) -> ControlOutput:
+            g: ArrayLike, gains: ControllerGains,
+            compensation: Compensation | Sequence[Compensation]) -> ControlOutput:
     """The law (13), (20), (27) with the command filters (14), (21), for all followers at once.
 
     Parameters
@@ -247,7 +280,9 @@ def control(x: ArrayLike, xc: ArrayLike, x1d: ArrayLike, x1d_dot: ArrayLike, dha
     f, g : array_like, shape (N, n)
         ``f_ij(x̄_ij)`` and ``g_ij(x̄_ij)`` evaluated at the current state; ``g`` nonzero.
     gains : ControllerGains
-    compensation : Compensation
+    compensation : Compensation or sequence of Compensation
+        One for every row, or one per row (length N): several controllers compared in one call,
+        each on its own copy of the followers.
 
     Returns
     -------
@@ -274,7 +309,8 @@ def control(x: ArrayLike, xc: ArrayLike, x1d: ArrayLike, x1d_dot: ArrayLike, dha
     """
     if not isinstance(gains, ControllerGains):
         raise SpecError("gains", f"expected a ControllerGains, got {type(gains).__name__}")
-    if not isinstance(compensation, Compensation):
+    if not isinstance(compensation, Compensation) and (isinstance(compensation, str)
+                                                       or not isinstance(compensation, Sequence)):
         raise SpecError("compensation", f"expected a Compensation (NBCDC, CDN, ACDN, ASDE), got {compensation!r}")
     n = gains.n
     x = np.asarray(x, dtype=float)
@@ -292,7 +328,7 @@ def control(x: ArrayLike, xc: ArrayLike, x1d: ArrayLike, x1d_dot: ArrayLike, dha
     # Everything but ẋ_jc is known before the recursion: e_j = x_j − x_jc needs only the filter
     # states, so the feedback, f, coupling and compensation terms of all steps are one array each.
     e = x - np.column_stack([x1d, xc])
-    comp = compensation.term(e, dhat, gains.lambda_)
+    comp = _compensate(compensation, e, dhat, gains.lambda_)
     coupling = np.zeros((N, n))
     # −g_{j−1} e_{j−1} cancels the cross term g_{j−1} e_{j−1} e_j of step j − 1 in Ẇ (33).
     coupling[:, 1:] = g[:, :-1] * e[:, :-1]
@@ -312,7 +348,8 @@ def control(x: ArrayLike, xc: ArrayLike, x1d: ArrayLike, x1d_dot: ArrayLike, dha
 
 
 def initial_filter_state(x: ArrayLike, x1d: ArrayLike, x1d_dot: ArrayLike, dhat: ArrayLike, f: ArrayLike,
-                         g: ArrayLike, gains: ControllerGains, compensation: Compensation) -> np.ndarray:
+                         g: ArrayLike, gains: ControllerGains,
+                         compensation: Compensation | Sequence[Compensation]) -> np.ndarray:
     """Filter states ``x_jc = x_jd`` (all ``ξ_j = 0``), shape (N, n − 1); the paper states no initial value.
 
     ``x_{j+1,d}`` depends only on the filters before it, so ``n − 1`` passes settle them in order.

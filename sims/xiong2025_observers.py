@@ -207,6 +207,10 @@ class DFTO:
         for name, value in (("adjacency", a), ("pinning", b), ("coupling", coupling)):
             value.setflags(write=False)
             object.__setattr__(self, name, value)
+        # rhs runs once per integration stage: the gain vectors and exponents are fixed here.
+        g = self.gains
+        object.__setattr__(self, "_terms", (np.array(g.alpha), np.array(g.beta), np.array(g.gamma),
+                                            1.0 - 1.0 / g.mu, 1.0 + 1.0 / g.mu))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -245,19 +249,34 @@ class DFTO:
             followers: the last channel has no ``g0`` term.
         """
         xhat = _array("xhat", xhat, self.shape, "followers × channels")
+        n = self.gains.n
+        model = np.zeros(xhat.shape)
+        for k in range(1, n + 1):
+            term = _model_term("f0", f0(k, xhat[..., :k]), xhat.shape[:-1])
+            if k < n:
+                term = term + _model_term("g0", g0(k, xhat[..., :k]), xhat.shape[:-1]) * xhat[..., k]
+            model[..., k - 1] = term
+        return self.rhs_model(xhat, x0, model)
+
+    def rhs_model(self, xhat: ArrayLike, x0: ArrayLike, model: ArrayLike) -> np.ndarray:
+        """:meth:`rhs` with the model term given as an array (one vectorised evaluation for all channels).
+
+        ``model[..., i, k-1] = f_0k(x̄̂^i_0k) + g_0k(x̄̂^i_0k)·x̂^i_0,k+1`` for ``k < n`` and ``f_0n`` for
+        ``k = n``, shape (..., N, n): e.g. :func:`sims.xiong2025_plant.model` at ``u = 0``.
+        """
+        xhat = _array("xhat", xhat, self.shape, "followers × channels")
+        model = np.asarray(model, dtype=float)
+        if model.shape != xhat.shape:
+            raise DimensionError("model", f"expected shape {xhat.shape} (as xhat), got {model.shape}")
         xi = self.local_errors(xhat, x0)
         gains, n = self.gains, self.gains.n
         sign = np.sign(xi)
         # S_k: the ℓ1 norms of ξ_1 … ξ_k, summed over all followers (printed) or over i alone.
         magnitude = np.abs(xi) if self.gamma_sum == "local" else np.abs(xi).sum(axis=-2, keepdims=True)
         s = np.cumsum(magnitude, axis=-1)
-        alpha, beta, gamma = (np.array(v) for v in (gains.alpha, gains.beta, gains.gamma))
-        out = -alpha * _sig(xi, 1.0 - 1.0 / gains.mu) - beta * _sig(xi, 1.0 + 1.0 / gains.mu) - gamma * sign * s
-        for k in range(1, n + 1):
-            term = _model_term("f0", f0(k, xhat[..., :k]), xi.shape[:-1])
-            if k < n:
-                term = term + _model_term("g0", g0(k, xhat[..., :k]), xi.shape[:-1]) * xhat[..., k]
-            out[..., k - 1] += term
+        alpha, beta, gamma, low, high = self._terms
+        size = np.abs(xi)
+        out = model - sign * (alpha * size**low + beta * size**high + gamma * s)
         out[..., n - 1] -= gains.c * sign[..., n - 1]
         return out
 

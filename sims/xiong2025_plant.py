@@ -37,11 +37,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from stability.errors import DimensionError, SpecError
-from stability.xiong2025_example import XIONG2025_NETWORK
+from stability.xiong2025_example import XIONG2025_NETWORK, LeaderBounds
 
 __all__ = [
     "ArmParameters", "f", "g", "drift", "input_gains", "model", "leader_rhs", "follower_model",
-    "follower_rhs", "leader_functions", "LEADER_POLE", "leader_input", "leader_input_bound",
+    "follower_rhs", "leader_functions", "LEADER_POLE", "leader_input", "leader_input_bound", "reference_bounds",
+    "leader_bounds",
     "FOLLOWER_SCALES", "LAPLACIAN", "PINNING", "graph", "disturbance", "DISTURBANCE_AMPLITUDES",
     "sine_reference", "step_command", "COMMAND_FILTER_TIME", "command_filter_rhs", "filtered_reference",
     "InitialConditions", "initial_conditions",
@@ -110,6 +111,10 @@ class ArmParameters:
                     or not math.isfinite(value) or value < 0 or (strict and value == 0):
                 raise SpecError(name, f"expected a finite number {'>' if strict else '≥'} 0, got {value!r}")
             object.__setattr__(self, name, float(value))
+        # g = (1, 1/D, 1/M), read by every right-hand-side evaluation
+        gains = np.array([1.0, 1.0 / self.D, 1.0 / self.M])
+        gains.setflags(write=False)
+        object.__setattr__(self, "_input_gains", gains)
 
 
 def _channel(j: object) -> int:
@@ -151,13 +156,9 @@ def f(j: int, xbar: ArrayLike, arm: ArmParameters, scale: ArrayLike = 1.0) -> np
     """
     j = _channel(j)
     x = _states("xbar", xbar, j)
-    if j == 1:
-        value = np.zeros(x.shape[:-1])
-    elif j == 2:
-        value = -(arm.N / arm.D) * np.sin(x[..., 0]) - (arm.B / arm.D) * x[..., 1]
-    else:
-        value = -(arm.Km / arm.M) * x[..., 1] - (arm.H / arm.M) * x[..., 2]
-    return np.asarray(scale, dtype=float) * value
+    if x.shape[-1] < _ORDER:  # f_j reads x_1 … x_j only: pad, and take channel j of the drift
+        x = np.concatenate([x, np.zeros(x.shape[:-1] + (_ORDER - x.shape[-1],))], axis=-1)
+    return drift(x, arm, scale)[..., j - 1]
 
 
 def g(j: int, arm: ArmParameters) -> float:
@@ -180,7 +181,11 @@ def drift(x: ArrayLike, arm: ArmParameters, scale: ArrayLike = 1.0) -> np.ndarra
     [[0.0, -0.5, -110.0]]
     """
     x = _states("x", x, _ORDER)
-    return np.stack([f(j, x, arm, scale) * np.ones(x.shape[:-1]) for j in (1, 2, 3)], axis=-1)
+    out = np.empty(x.shape[:-1] + (_ORDER,))
+    out[..., 0] = 0.0
+    out[..., 1] = -(arm.N / arm.D) * np.sin(x[..., 0]) - (arm.B / arm.D) * x[..., 1]
+    out[..., 2] = -(arm.Km / arm.M) * x[..., 1] - (arm.H / arm.M) * x[..., 2]
+    return out * np.asarray(scale, dtype=float)[..., None]
 
 
 def input_gains(arm: ArmParameters) -> np.ndarray:
@@ -191,7 +196,7 @@ def input_gains(arm: ArmParameters) -> np.ndarray:
     >>> input_gains(ArmParameters()).tolist()
     [1.0, 1.0, 20.0]
     """
-    return np.array([g(j, arm) for j in (1, 2, 3)])
+    return arm._input_gains.copy()
 
 
 def model(x: ArrayLike, u: ArrayLike, arm: ArmParameters, scale: ArrayLike = 1.0) -> np.ndarray:
@@ -214,7 +219,7 @@ def model(x: ArrayLike, u: ArrayLike, arm: ArmParameters, scale: ArrayLike = 1.0
     if u.shape != x.shape[:-1]:
         raise DimensionError("u", f"expected shape {x.shape[:-1]} (one input per state row), got {u.shape}")
     shifted = np.concatenate([x[..., 1:_ORDER], u[..., None]], axis=-1)
-    return drift(x, arm, scale) + input_gains(arm) * shifted
+    return drift(x, arm, scale) + arm._input_gains * shifted
 
 
 def leader_rhs(x0: ArrayLike, u0: float, arm: ArmParameters) -> np.ndarray:
@@ -335,9 +340,10 @@ def leader_input(x0: ArrayLike, reference: ArrayLike, arm: ArmParameters, *, pol
     if r.shape != x.shape[:-1] + (4,):
         raise DimensionError("reference", f"expected shape {x.shape[:-1] + (4,)} (r, r', r'', r'''), got {r.shape}")
     x1, x2 = x[..., 0], x[..., 1]
-    z3 = f(2, x, arm) + x[..., 2] / arm.D
+    f_value = drift(x, arm)
+    z3 = f_value[..., 1] + x[..., 2] / arm.D
     v = r[..., 3] - 3 * pole * (z3 - r[..., 2]) - 3 * pole**2 * (x2 - r[..., 1]) - pole**3 * (x1 - r[..., 0])
-    return arm.M * (arm.D * v + arm.N * np.cos(x1) * x2 + arm.B * z3 - f(3, x, arm))
+    return arm.M * (arm.D * v + arm.N * np.cos(x1) * x2 + arm.B * z3 - f_value[..., 2])
 
 
 def leader_input_bound(reference_bounds: ArrayLike, arm: ArmParameters) -> float:
@@ -367,6 +373,50 @@ def leader_input_bound(reference_bounds: ArrayLike, arm: ArmParameters) -> float
                                             f"got {rb.tolist()}")
     m, d, n, b, h = arm.M, arm.D, arm.N, arm.B, arm.H
     return float(m * d * rb[3] + (m * n + arm.Km + h * b) * rb[1] + (m * b + h * d) * rb[2] + h * n * min(1.0, rb[0]))
+
+
+def reference_bounds(scenario: int) -> tuple[float, float, float, float]:
+    """``(ρ_0, ρ_1, ρ_2, ρ_3)``, bounds of ``|r|, |ṙ|, |r̈|, |r⃛|`` of the command of scenario 1 or 2.
+
+    Scenario 1: ``2 sin 2.25t`` gives ``2·2.25^k``.  Scenario 2: the step of 1.3 through
+    ``1/(0.1s + 1)`` is ``r = 1.3(1 − e^{−(t−3.5)/0.1})``, whose derivatives peak just after the step:
+    ``1.3/0.1^k``.
+
+    Examples
+    --------
+    >>> reference_bounds(1), reference_bounds(2)
+    ((2.0, 4.5, 10.125, 22.78125), (1.3, 13.0, 130.0, 1300.0))
+    """
+    if scenario == 1:
+        return tuple(2.0 * 2.25**k for k in range(4))
+    if scenario == 2:
+        return tuple(round(1.3 / COMMAND_FILTER_TIME**k, 9) for k in range(4))
+    raise SpecError("scenario", f"expected 1 or 2, got {scenario!r}")
+
+
+def leader_bounds(arm: ArmParameters, scenario: int) -> LeaderBounds:
+    """Theorem 1's bounds on the leader's dynamics for the arm, on the reference of ``scenario``.
+
+    * ``max‖∇f_01‖ = 0``, ``max‖∇f_02‖ = ‖(N/D, B/D)‖``, ``max‖∇f_03‖ = ‖(Km/M, H/M)‖``: global
+      (``|cos| ≤ 1``), so they hold wherever the estimates go;
+    * ``∇g_0k = 0`` (constant ``g``), ``ḡ_03 = 1/M``;
+    * ``max|x_02| ≤ ρ_1``, ``max|x_03| ≤ D ρ_2 + B ρ_1 + N min(1, ρ_0)`` and ``ū_0``
+      (:func:`leader_input_bound`) hold once the leader is on its reference (``x_01 = r``).
+      They do not cover the leader's start-up transient: that is an assumption of every
+      certificate that uses them (the measured leader stays inside them in §4's settings).
+
+    Examples
+    --------
+    >>> b = leader_bounds(ArmParameters(), 1)
+    >>> [round(v, 3) for v in b.f_lipschitz], b.next_state_bound, round(b.g_n_bound * b.u0_bound, 1)
+    ([0.0, 10.05, 200.25], (4.5, 24.625), 1224.2)
+    """
+    rho = reference_bounds(scenario)
+    d, m = arm.D, arm.M
+    return LeaderBounds(f_lipschitz=(0.0, math.hypot(arm.N / d, arm.B / d), math.hypot(arm.Km / m, arm.H / m)),
+                        g_lipschitz=(0.0, 0.0),
+                        next_state_bound=(rho[1], d * rho[2] + arm.B * rho[1] + arm.N * min(1.0, rho[0])),
+                        g_n_bound=1.0 / m, u0_bound=leader_input_bound(rho, arm))
 
 
 # --- the scenarios of §4 ---------------------------------------------------------------------------
@@ -430,6 +480,8 @@ def step_command(t: float, level: float = 1.3, at: float = 3.5) -> float:
     >>> step_command(3.5), step_command(3.6)
     (0.0, 1.3)
     """
+    if np.ndim(t):
+        return np.where(np.asarray(t) > at, float(level), 0.0)
     return float(level) if t > at else 0.0
 
 
@@ -457,7 +509,7 @@ def filtered_reference(r: float, t: float) -> np.ndarray:
     """
     rate = command_filter_rhs(r, t)
     tau = COMMAND_FILTER_TIME
-    return np.array([r, rate, -rate / tau, rate / tau**2])
+    return np.stack(np.broadcast_arrays(r, rate, -rate / tau, rate / tau**2), axis=-1)
 
 
 @dataclass(frozen=True, eq=False)

@@ -79,7 +79,13 @@ from stability.switching_topologies import (
     SwitchingTopologies,
     load_topologies,
 )
-from stability.xiong2025_conditions import Xiong2025Bounds, check_xiong2025_conditions, ftdo_matrices, xiong2025_bounds
+from stability.xiong2025_conditions import (
+    Xiong2025Bounds,
+    check_xiong2025_conditions,
+    ftdo_matrices,
+    theorem1_observer_gains,
+    xiong2025_bounds,
+)
 from stability.xiong2025_example import (
     XIONG2025_NETWORK,
     XIONG2025_PARAMETERS,
@@ -144,6 +150,7 @@ __all__ = [
     "Xiong2025Parameters",
     "check_xiong2025_conditions",
     "ftdo_matrices",
+    "theorem1_observer_gains",
     "leader_gain_lambda_min",
     "leader_gain_matrix",
     "xiong2025_bounds",

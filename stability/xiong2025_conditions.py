@@ -28,6 +28,7 @@ max‖∇g_0k‖·max|x_0,k+1|`` (``γ_n``: the ``f`` term only); Remark 8's
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -49,7 +50,8 @@ from stability.settling import (
     xiong2025_tracking_time,
 )
 
-__all__ = ["Xiong2025Bounds", "check_xiong2025_conditions", "ftdo_matrices", "xiong2025_bounds"]
+__all__ = ["Xiong2025Bounds", "check_xiong2025_conditions", "ftdo_matrices", "theorem1_observer_gains",
+           "xiong2025_bounds"]
 
 _T1, _T2, _T3 = "xiong2025 Theorem 1", "xiong2025 Theorem 2", "xiong2025 Theorem 3 (30)"
 # Which numbers of Xiong2025Bounds are proved (see its docstring): Theorem 2's T_ob is scale-dependent.
@@ -250,6 +252,39 @@ def check_xiong2025_conditions(network: Network, params: Xiong2025Parameters, *,
     add("tracking_lambda", "λ >= 0 (0 <= 1 - e^(-λ|e|) < 1 in (35))", {"lambda": p.lambda_},
         _verdict(p.lambda_ >= 0), "xiong2025 (13), (35)", True, True)
     return tuple(out)
+
+
+def theorem1_observer_gains(network: Network, params: Xiong2025Parameters, *, leader: LeaderBounds,
+                            margin: float = 1.1) -> Xiong2025Parameters:
+    """``params`` with ``c_n`` and ``γ_k`` raised, where needed, to ``margin`` times Theorem 1's minimum.
+
+    ``c_n ← max(c_n, margin·ḡ_0n ū_0)`` and ``γ_k ← max(γ_k, margin·(max‖∇f_0k‖ +
+    max‖∇g_0k‖ max|x_0,k+1|)/λmin(L+B))`` (``k = n``: the ``f`` term only); every other gain is kept.
+    With ``margin ≥ 1`` the ``observer_c_n`` and ``observer_gamma_k`` conditions of
+    :func:`check_xiong2025_conditions` then hold.
+
+    Examples
+    --------
+    Remark 8 against an illustrative leader (unit gradients, ``ū_0 = 5``): ``γ_1`` stays, ``γ_2``,
+    ``γ_3`` rise to ``1.1/λmin``.
+
+    >>> from stability.xiong2025_example import XIONG2025_NETWORK, XIONG2025_PARAMETERS
+    >>> lead = LeaderBounds((0.0, 1.0, 1.0), (0.0, 0.0), (5.0, 5.0), 1.0, 5.0)
+    >>> p = theorem1_observer_gains(XIONG2025_NETWORK, XIONG2025_PARAMETERS, leader=lead)
+    >>> [round(g * 0.133802, 3) for g in p.gamma], p.c_n
+    ([0.1, 1.1, 1.1], 10.0)
+    """
+    if not isinstance(params, Xiong2025Parameters):
+        raise SpecError("params", f"expected Xiong2025Parameters, got {type(params).__name__}")
+    if not isinstance(leader, LeaderBounds) or leader.n != params.n:
+        raise DimensionError("leader", f"expected LeaderBounds of order n = {params.n}")
+    margin = finite_number(margin, "margin", low=1.0, low_open=False)
+    lam, n = leader_gain_lambda_min(network), params.n
+    need = [leader.f_lipschitz[k] + (leader.g_lipschitz[k] * leader.next_state_bound[k] if k < n - 1 else 0.0)
+            for k in range(n)]
+    gamma = tuple(max(g, margin * v / lam) for g, v in zip(params.gamma, need))
+    c_n = max(params.c_n, margin * leader.g_n_bound * leader.u0_bound)
+    return dataclasses.replace(params, gamma=gamma, c_n=c_n)
 
 
 # ---------------------------------------------------------------------------
