@@ -136,10 +136,28 @@ def _run_bipartite_switching(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _run_consensus_asde(args: argparse.Namespace) -> int:
+    module = importlib.import_module("lmi_design.designs.consensus_asde")
+    if args.solver is not None:
+        raise _BadInput("--solver: consensus-asde solves nothing (closed-form conditions)")
+    spec = module.ConsensusAsdeSpec.from_dict(_load_config(args.command, args.config, args.example))
+    outcome = module.run(spec)
+    path = None
+    if outcome.certificate is not None:
+        path = write_certificate(outcome.certificate, Path(args.out or f"{args.command}.cert.json"))
+    _emit(args, outcome.payload(path), outcome.text(path))
+    if path is None:
+        print(f"design-gains: not certified: {outcome.analysis.message()}", file=sys.stderr)
+        return EXIT_NOT_CERTIFIED
+    return EXIT_OK
+
+
 def _run_design(args: argparse.Namespace) -> int:
     entry = get_design(args.command)
     if args.command == "bipartite-switching":
         return _run_bipartite_switching(args)
+    if args.command == "consensus-asde":
+        return _run_consensus_asde(args)
     spec = entry.spec_type.from_dict(_load_config(args.command, args.config, getattr(args, "example", None)))
     if args.command == "delay-stability" and (args.max_delay or args.compare):
         return _run_max_delay(args, spec)

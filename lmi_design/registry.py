@@ -23,6 +23,7 @@ _MODULES = {
     "delay-stability": "lmi_design.designs.delay_stability",
     "containment-delay": "lmi_design.designs.containment_delay",
     "bipartite-switching": "lmi_design.designs.bipartite_switching",
+    "consensus-asde": "lmi_design.designs.consensus_asde",
 }
 
 

@@ -183,3 +183,27 @@ def test_initial_conditions_both_readings(case, scale):
         plant.initial_conditions("c")
     with pytest.raises(SpecError, match="^signs:"):
         plant.initial_conditions(case, signs="negative")
+
+
+@pytest.mark.parametrize("scenario", [1, 2])
+def test_leader_bounds_cover_the_simulated_leader_and_the_gradients(scenario):
+    from sims.xiong2025_loop import ConsensusSetting, simulate_observer
+
+    bounds = plant.leader_bounds(ARM, scenario)
+    run = simulate_observer(ConsensusSetting(scenario=scenario), dt=1e-3, t_end=8.0)
+    # the simulated leader, start-up transient included, stays inside the on-reference bounds of x_03
+    # and u_0; its speed overshoots ρ_1 = 4.5 by 7e-4 rad/s in scenario 1 (the transient is not
+    # covered, an assumption of the certificate) — harmless, because ∇g_0k = 0 makes max|x_0,k+1|
+    # enter no condition of Theorem 1
+    assert np.abs(run.x0[:, 1]).max() <= bounds.next_state_bound[0] * (1 + 2e-4)
+    assert bounds.g_lipschitz == (0.0, 0.0)
+    assert np.abs(run.x0[:, 2]).max() <= bounds.next_state_bound[1]
+    assert np.abs(run.u0).max() <= bounds.u0_bound
+    # gradients by finite differences at random states: never above the stated Lipschitz bounds
+    rng = np.random.default_rng(scenario)
+    x = rng.uniform(-10, 10, (2000, 3))
+    h = 1e-6
+    for j, bound in zip((2, 3), bounds.f_lipschitz[1:]):
+        grad = np.stack([(plant.f(j, x + h * np.eye(3)[k], ARM) - plant.f(j, x - h * np.eye(3)[k], ARM)) / (2 * h)
+                         for k in range(3)], axis=-1)
+        assert np.linalg.norm(grad, axis=-1).max() <= bound * (1 + 1e-6)

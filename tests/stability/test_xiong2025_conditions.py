@@ -406,3 +406,22 @@ def test_theorem2_bound_is_not_scale_invariant_so_not_proved() -> None:
     for c1, c2 in ((1e-2, 1e3), (10.0, 0.5)):
         scaled = xiong2025_bounds(XIONG2025_NETWORK, P, Q1=c1 * np.eye(4), Q2=c2 * np.eye(4)).T_ob
         assert scaled == pytest.approx(term1 * c1 ** r + term2 * c2 ** -sigma, rel=1e-6)
+
+
+def test_theorem1_observer_gains_meet_exactly_the_conditions_they_target():
+    from stability.xiong2025_conditions import theorem1_observer_gains
+
+    lead = LeaderBounds((0.0, 10.05, 200.25), (0.0, 0.0), (4.5, 24.625), 20.0, 61.2)
+    lam = float(np.linalg.eigvalsh(leader_gain_matrix(XIONG2025_NETWORK))[0])
+    designed = theorem1_observer_gains(XIONG2025_NETWORK, XIONG2025_PARAMETERS, leader=lead, margin=1.0)
+    checks = {c.name: c for c in check_xiong2025_conditions(XIONG2025_NETWORK, designed, leader=lead,
+                                                            g_bar=(1.0, 1.0))}
+    for name in ("observer_c_n", "observer_gamma_1", "observer_gamma_2", "observer_gamma_3"):
+        assert checks[name].holds
+    # margin 1: the minimum itself, recomputed by hand (γ_k λ = the gradient bound; c_3 = ḡ ū)
+    assert designed.c_n == pytest.approx(20.0 * 61.2)
+    assert designed.gamma[1] * lam == pytest.approx(10.05) and designed.gamma[2] * lam == pytest.approx(200.25)
+    assert designed.gamma[0] == XIONG2025_PARAMETERS.gamma[0]  # already enough: f_01 = 0, g_01 constant
+    assert designed.alpha == XIONG2025_PARAMETERS.alpha and designed.k == XIONG2025_PARAMETERS.k
+    with pytest.raises(SpecError, match="margin"):
+        theorem1_observer_gains(XIONG2025_NETWORK, XIONG2025_PARAMETERS, leader=lead, margin=0.9)

@@ -1,0 +1,229 @@
+"""Design ``consensus-asde``: fixed-time consensus tracking with ASDE (xiong2025 Theorems 1–3), closed form.
+
+xiong2025 (G. Xiong et al., Electronics 2025, 14, 1503) makes third-order strict-feedback followers
+(§4: a single-link arm driven by a DC motor) track a leader through a distributed fixed-time
+observer (DFTO, Theorem 1), a fixed-time disturbance observer (FTDO, Theorem 2) and the adaptive
+selective disturbance elimination backstepping controller (ASDE, Theorem 3).  This design takes the
+scenario, the arm, the parameters and the graph and returns a certificate of the gains, every
+condition of the three theorems with its verdict, and the bounds that are proved.
+
+The four pieces of the pattern: :class:`ConsensusAsdeSpec` (module
+:mod:`lmi_design.designs._consensus_spec`), :func:`design`, :func:`rebuild`
+(:mod:`lmi_design.designs._consensus_verify`) and the scenario :mod:`sims.xiong2025_certificate`
+(``design-gains simulate``).  The certificate's records and the CLI's report are
+:mod:`lmi_design.designs._consensus_report`.
+
+**The gains.**  With ``observer_gains = "theorem1"`` (default) the DFTO's ``c_n`` and ``γ_k`` are
+raised, where needed, to ``margin`` × Theorem 1's minimum for the leader bounds of the arm
+(:func:`stability.xiong2025_conditions.theorem1_observer_gains`): the paper's ``c_3 = 10`` cannot
+dominate ``g_03·u_0 ≈ 1.2e3`` of our arm (docs/reconstruction/xiong2025.md, "DFTO").  With
+``"as-given"`` the parameters are certified unchanged — and the paper's are refused.
+
+**What is certified.**  A certificate is issued only if every required condition holds
+(``observer_mu_stated``, the printed ``μ ∈ (0, 1]`` that the paper's own ``μ = 2`` violates, and
+``ftdo_small_iota`` are reported but not required).  It states ``T_o`` (Theorem 1) and
+``T_ic_minus_T_ob`` (Theorem 3, counted from the FTDO's convergence) with the constants they follow
+from; ``T_ob``, ``T_ic`` and ``T`` are ``null``: Theorem 2's ``T_ob`` is not a proved bound.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from lmi_design.certificate import Certificate, toolbox_version
+from lmi_design.designs._consensus_report import (
+    PAPER_CLAIMS,
+    Outcome,
+    certificate_assumptions,
+    certificate_checks,
+    changed_gains,
+    condition_record,
+    format_value,
+)
+from lmi_design.designs._consensus_spec import (
+    ConsensusAsdeSpec,
+    ConsensusSimulation,
+    gains_from_parameters,
+    parameters_from_gains,
+)
+from lmi_design.designs._consensus_verify import BOUND_KEYS, rebuild, stated_bounds
+from lmi_design.registry import DesignEntry
+from stability.errors import InfeasibleError, SpecError
+from stability.kang2025_theorem import ConditionCheck
+from stability.xiong2025_conditions import check_xiong2025_conditions
+from stability.xiong2025_example import LeaderBounds, Xiong2025Parameters
+
+__all__ = [
+    "ConsensusAsdeSpec",
+    "ConsensusSimulation",
+    "ConsensusAnalysis",
+    "NotCertifiedError",
+    "Outcome",
+    "PAPER_CLAIMS",
+    "analyse",
+    "design",
+    "run",
+    "rebuild",
+    "parameters_from_gains",
+    "gains_from_parameters",
+    "changed_gains",
+    "condition_record",
+    "DESIGN",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class ConsensusAnalysis:
+    """Everything the design computes before it writes a certificate.
+
+    Attributes
+    ----------
+    spec : ConsensusAsdeSpec
+    given, designed : Xiong2025Parameters
+        The spec's parameters and the ones certified (equal for ``observer_gains = "as-given"``).
+    leader : LeaderBounds
+        :func:`stability.xiong2025_leader.leader_bounds` of the arm and scenario.
+    g_bar : tuple of float
+        ``(1, 1/D)`` of Theorem 3's σ.
+    conditions, given_conditions : tuple of ConditionCheck
+        :func:`~stability.xiong2025_conditions.check_xiong2025_conditions` for ``designed`` and ``given``.
+    bounds : dict
+        The certificate's ``bounds`` (every value ``None`` when Theorem 2/3's bounds are undefined).
+    formula : dict or None
+        Theorem 2's unproved ``T_ob``, ``T_ic``, ``T`` with ``Q = I``.
+    bounds_error : str or None
+        Why the bounds are undefined (e.g. ``A1`` not Hurwitz).
+
+    Examples
+    --------
+    >>> a = analyse(ConsensusAsdeSpec.from_dict({}))
+    >>> a.status, round(a.designed.c_n, 2), a.bounds["T_o"], a.bounds["T_ob"]
+    ('certified', 1346.57, 18.7752, None)
+    >>> a = analyse(ConsensusAsdeSpec.from_dict({"observer_gains": "as-given"}))
+    >>> a.status, [c.name for c in a.gating_failures]
+    ('not-certified', ['observer_c_n', 'observer_gamma_2', 'observer_gamma_3'])
+    """
+
+    spec: ConsensusAsdeSpec
+    given: Xiong2025Parameters
+    designed: Xiong2025Parameters
+    leader: LeaderBounds
+    g_bar: tuple[float, ...]
+    conditions: tuple[ConditionCheck, ...]
+    given_conditions: tuple[ConditionCheck, ...]
+    bounds: dict
+    formula: dict | None
+    bounds_error: str | None = None
+
+    @property
+    def gating_failures(self) -> tuple[ConditionCheck, ...]:
+        """Required conditions that fail at the designed gains (each refuses the certificate)."""
+        return tuple(c for c in self.conditions if c.required and not c.holds)
+
+    @property
+    def certified(self) -> bool:
+        """Whether a certificate can be issued: no gating failure and the bounds defined."""
+        return not self.gating_failures and self.formula is not None
+
+    @property
+    def status(self) -> str:
+        """``certified`` or ``not-certified``."""
+        return "certified" if self.certified else "not-certified"
+
+    def message(self) -> str:
+        """One sentence: why not certified (each failing condition with its values), or that all hold."""
+        parts = [f"condition {c.name} fails: {c.expression} ("
+                 + ", ".join(f"{k} = {format_value(float(v))}" for k, v in c.values.items()) + ")"
+                 for c in self.gating_failures]
+        if not parts and self.bounds_error is not None:
+            parts.append(f"the bounds are undefined: {self.bounds_error}")
+        return "; ".join(parts) or "every required condition of Theorems 1-3 holds"
+
+
+def analyse(spec: ConsensusAsdeSpec) -> ConsensusAnalysis:
+    """Design the gains, evaluate every condition and state the bounds (no certificate yet)."""
+    if not isinstance(spec, ConsensusAsdeSpec):
+        raise SpecError("spec", f"expected ConsensusAsdeSpec, got {type(spec).__name__}")
+    leader = spec.leader_bounds()
+    given = spec.parameters
+    designed = spec.designed_parameters(leader)
+    check = lambda p: check_xiong2025_conditions(spec.network, p, leader=leader, g_bar=spec.g_bar)  # noqa: E731
+    conditions = check(designed)
+    given_conditions = conditions if designed == given else check(given)
+    try:
+        bounds, formula = stated_bounds(spec.network, designed)
+        error = None
+    except SpecError as exc:
+        bounds, formula, error = {key: None for key in BOUND_KEYS}, None, str(exc)
+    return ConsensusAnalysis(spec, given, designed, leader, spec.g_bar, conditions, given_conditions, bounds,
+                             formula, error)
+
+
+class NotCertifiedError(InfeasibleError):
+    """A required condition of Theorems 1–3 fails; the message names each with its values.
+
+    ``analysis`` holds every verdict.
+    """
+
+    def __init__(self, analysis: ConsensusAnalysis) -> None:
+        self.analysis = analysis
+        super().__init__(analysis.message())
+
+
+def _certify(analysis: ConsensusAnalysis) -> Certificate:
+    from lmi_design.verify import verify
+
+    draft = Certificate.create(
+        design="consensus-asde", problem=analysis.spec.to_dict(), decision={},
+        gains=gains_from_parameters(analysis.designed), bounds=dict(analysis.bounds),
+        assumptions=certificate_assumptions(analysis), checks=certificate_checks(analysis),
+        solver={"name": "none", "version": toolbox_version(), "status": "closed-form",
+                "note": "no decision variables: closed-form conditions and bounds of xiong2025 Theorems 1-3"},
+    )
+    report = verify(draft)
+    if not report.verified:  # the design and the verifier share every formula: this is a bug
+        raise InfeasibleError(f"the certificate could not be verified ({report.message})")
+    return draft.replace(verification=report.to_dict())
+
+
+def design(spec: ConsensusAsdeSpec, *, solver: str | None = None) -> Certificate:
+    """Design the observer gains, check Theorems 1–3 and return a verified certificate.
+
+    ``solver`` is accepted for the registry's signature and must be ``None`` (nothing is solved).
+
+    Raises
+    ------
+    NotCertifiedError
+        A required condition fails (``condition observer_c_n fails: …``) or the bounds are undefined;
+        ``.analysis`` holds every verdict.
+
+    Examples
+    --------
+    >>> cert = design(ConsensusAsdeSpec.from_dict({"scenario": 2}))
+    >>> cert.bounds["T_o"], cert.bounds["T"], cert.gains["compensation"], cert.verification["verdict"]
+    (18.7752, None, 'asde', 'VERIFIED')
+    """
+    if solver is not None:
+        raise SpecError("--solver", "consensus-asde solves nothing (closed-form conditions)")
+    analysis = analyse(spec)
+    if not analysis.certified:
+        raise NotCertifiedError(analysis)
+    return _certify(analysis)
+
+
+def run(spec: ConsensusAsdeSpec) -> Outcome:
+    """The CLI's run: the analysis and, when certified, the verified certificate."""
+    analysis = analyse(spec)
+    return Outcome(analysis, _certify(analysis) if analysis.certified else None)
+
+
+DESIGN = DesignEntry(
+    name="consensus-asde",
+    summary="fixed-time consensus tracking with DFTO, FTDO and ASDE backstepping (xiong2025), closed form",
+    spec_type=ConsensusAsdeSpec,
+    design=design,
+    rebuild=rebuild,
+    example="consensus_asde_1a.toml",
+    scenario="sims.xiong2025_certificate",
+    examples={"1a": "consensus_asde_1a.toml", "1b": "consensus_asde_1b.toml", "2a": "consensus_asde_2a.toml",
+              "2b": "consensus_asde_2b.toml"},
+)

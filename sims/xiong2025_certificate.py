@@ -1,0 +1,142 @@
+"""Scenario of the ``consensus-asde`` design: simulate a certificate's setting with the four controllers.
+
+The certificate's ``problem`` gives xiong2025 §4's scenario (1: ``x_01d = 2 sin 2.25t``; 2: the
+filtered step), the initial condition, the arm and the graph; its ``gains`` the certified DFTO,
+FTDO and controller gains.  The closed loop (:mod:`sims.xiong2025_loop`) runs the four
+compensations of §4 (ASDE, ACDN, CDN, NBCDC) on copies of the same followers, driven by one leader
+and one DFTO.  ``metrics.json`` (:func:`sims.xiong2025_metrics.consensus_metrics`) holds, per
+controller, the ITAE of every follower, the final tracking error and the tracking convergence time;
+the DFTO's convergence time and the FTDO's error; the paper's claims next to ours; and the measured
+DFTO time against the certified ``T_o``.  Figures after Figs. 2–10 (:mod:`sims.xiong2025_plots`).
+
+**Integration** (module doc of :mod:`sims.xiong2025_loop`): RK4, the leader and the DFTO at
+``dt_observer = 5e-5`` s (the DFTO's sign terms chatter at a level proportional to the step, and
+with Theorem 1's ``γ_3 ≈ 1.6e3`` RK4 is unstable above about ``7e-5``), the followers at
+``dt = 2e-4``.  The certificate's ``[simulation]`` table overrides both and the horizon (default
+10 s).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from sims.record import write_run
+import numpy as np
+
+from sims.xiong2025_loop import COMPENSATIONS, ConsensusRun, ConsensusSetting, simulate_consensus
+from sims.xiong2025_metrics import TRACKING_THRESHOLD, consensus_metrics, paper_comparison
+from stability.errors import SpecError
+from stability.xiong2025_example import Xiong2025Parameters
+
+__all__ = ["ConsensusResult", "DEFAULT_DT", "DEFAULT_DT_OBSERVER", "DEFAULT_T_END", "setting_from_certificate",
+           "setting_from_spec",
+           "simulate_certificate"]
+
+DESIGN_NAME = "consensus-asde"
+#: Followers' RK4 step [s].
+DEFAULT_DT = 2e-4
+#: The leader's and the DFTO's RK4 step [s] (module doc).
+DEFAULT_DT_OBSERVER = 5e-5
+#: Horizon [s] (the paper's figures show 10 s).
+DEFAULT_T_END = 10.0
+_RECORD_STEP = 0.01
+
+
+@dataclass(frozen=True)
+class ConsensusResult:
+    """What :func:`simulate_certificate` returns: the run, the metrics (``metrics.json``) and the files."""
+
+    run: ConsensusRun
+    metrics: dict
+    paths: tuple[Path, ...]
+
+
+def setting_from_spec(spec: Any, params: Xiong2025Parameters) -> ConsensusSetting:
+    """The closed loop of a :class:`lmi_design.designs.consensus_asde.ConsensusAsdeSpec` with ``params``.
+
+    The spec's ``[simulation]`` table supplies ``scales`` and the initial states when given.
+    """
+    sim = spec.simulation
+    options: dict[str, Any] = {}
+    if sim.scales is not None:
+        options["scales"] = sim.scales
+    for key in ("x_initial", "xhat_initial"):
+        if getattr(sim, key) is not None:
+            options[key] = np.array(getattr(sim, key))
+    return ConsensusSetting(params=params, scenario=spec.scenario, initial=spec.initial, arm=spec.arm,
+                            adjacency=np.array(spec.adjacency), pinning=np.array(spec.pinning), **options)
+
+
+def setting_from_certificate(certificate: Any) -> ConsensusSetting:
+    """The :class:`sims.xiong2025_loop.ConsensusSetting` of a ``consensus-asde`` certificate: its
+    ``problem`` and its certified ``gains``.
+
+    Raises
+    ------
+    SpecError
+        A certificate of another design.
+    """
+    from lmi_design.designs.consensus_asde import ConsensusAsdeSpec, parameters_from_gains
+
+    if certificate.design != DESIGN_NAME:
+        raise SpecError("certificate.design", f"expected {DESIGN_NAME!r}, got {certificate.design!r}")
+    return setting_from_spec(ConsensusAsdeSpec.from_dict(certificate.problem), parameters_from_gains(certificate.gains))
+
+
+def _printer(progress: bool) -> Callable[[str], None] | None:
+    if not progress:
+        return None
+    return lambda message: print(f"  … {message}", file=sys.stderr, flush=True)
+
+
+def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None = None, t_end: float | None = None,
+                         progress: bool = False) -> ConsensusResult:
+    """Simulate a ``consensus-asde`` certificate with the four controllers; write metrics and figures.
+
+    Parameters
+    ----------
+    certificate : lmi_design.certificate.Certificate
+    out_dir : path, optional
+        Run record folder (:func:`sims.record.write_run`): ``metrics.json``, ``trajectory.npz``
+        (the followers' stage) and the figures.
+    t_end : float, optional
+        Horizon; default the certificate's ``[simulation] t_end``, else :data:`DEFAULT_T_END`.
+    progress : bool
+        Progress on stderr.
+
+    Returns
+    -------
+    ConsensusResult
+    """
+    from sims.xiong2025_plots import plot_all
+
+    setting = setting_from_certificate(certificate)
+    table = certificate.problem.get("simulation", {})
+    horizon = float(t_end if t_end is not None else table.get("t_end", DEFAULT_T_END))
+    dt = float(table.get("dt", DEFAULT_DT))
+    dt_observer = float(table.get("dt_observer", DEFAULT_DT_OBSERVER))
+    run = simulate_consensus(setting, COMPENSATIONS, dt=dt, dt_observer=dt_observer, t_end=horizon,
+                             record_dt=_RECORD_STEP, progress=_printer(progress))
+    measured = consensus_metrics(run, threshold=TRACKING_THRESHOLD)
+    bound = certificate.bounds.get("T_o")
+    metrics: dict[str, Any] = {
+        "design": DESIGN_NAME, "scenario": setting.scenario, "initial": setting.initial, "t_end": horizon,
+        "dt": dt, "dt_observer": dt_observer, "method": "rk4 (cascade: leader and DFTO, then followers)",
+        "diverged_at": run.diverged_at, **measured.to_dict(),
+        "bounds": {"T_o": bound, "dfto_time_over_T_o": (None if bound is None or measured.dfto_convergence_time
+                                                        is None else measured.dfto_convergence_time / bound),
+                   "T_ic_minus_T_ob": certificate.bounds.get("T_ic_minus_T_ob"),
+                   "note": "T_ob (Theorem 2) is not a proved bound, so neither is T = T_o + T_ic: "
+                           "the tracking time has no certified bound to compare with"},
+        "paper_comparison": paper_comparison(measured, bound_T_o=bound),
+    }
+    paths: tuple[Path, ...] = ()
+    if out_dir is not None:
+        paths = write_run(out_dir, trajectory=run.trajectory, metrics=metrics,
+                          certificate_digest=certificate.digest)
+        paths += tuple(plot_all(run, Path(out_dir), metrics=measured, bound=bound))
+    return ConsensusResult(run, metrics, paths)

@@ -1,0 +1,62 @@
+"""The consensus-asde scenario (sims.xiong2025_certificate): a certificate simulated end to end."""
+
+import json
+import tomllib
+
+import numpy as np
+import pytest
+
+from lmi_design.certificate import read_certificate
+from lmi_design.cli import main
+from lmi_design.designs import consensus_asde
+from lmi_design.registry import example_text
+from sims.xiong2025_certificate import setting_from_certificate, simulate_certificate
+from sims.xiong2025_plots import FIGURE_FILES
+from stability.errors import SpecError
+
+SHORT = {"t_end": 0.5, "dt": 5e-4, "dt_observer": 5e-5}
+
+
+@pytest.fixture(scope="module")
+def certificate():
+    config = tomllib.loads(example_text("consensus-asde", "1a"))
+    return consensus_asde.design(consensus_asde.ConsensusAsdeSpec.from_dict({**config, "simulation": SHORT}))
+
+
+def test_metrics_have_the_issues_keys_and_the_files_are_written(certificate, tmp_path):
+    result = simulate_certificate(certificate, out_dir=tmp_path)
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["certificate_digest"] == certificate.digest
+    for name in ("asde", "acdn", "cdn", "nbcdc"):
+        entry = metrics[name]
+        assert len(entry["itae"]) == 5 and all(v >= 0 for v in entry["itae"])
+        assert entry["final_tracking_error"] == pytest.approx(
+            float(np.abs(result.run.tracking_error[-1, result.run.controller(name)]).max()))
+        assert "tracking_convergence_time" in entry
+    assert "dfto_convergence_time" in metrics and len(metrics["ftdo_error"]) == 3
+    assert metrics["bounds"]["T_o"] == certificate.bounds["T_o"]
+    assert metrics["t_end"] == 0.5 and metrics["dt"] == 5e-4
+    names = {p.name for p in result.paths}
+    assert set(FIGURE_FILES) <= names and "metrics.json" in names
+
+
+def test_the_setting_is_the_certificates(certificate):
+    setting = setting_from_certificate(certificate)
+    assert setting.params.c_n == certificate.gains["c_n"] and setting.params.c_n > 1000
+    assert (setting.scenario, setting.initial) == (1, "a")
+    other = certificate.replace(design="bipartite-switching")
+    with pytest.raises(SpecError, match="certificate.design"):
+        setting_from_certificate(other)
+
+
+def test_cli_simulate_writes_the_run_and_reports_progress(certificate, tmp_path, capsys):
+    from lmi_design.certificate import write_certificate
+
+    path = write_certificate(certificate, tmp_path / "c.json")
+    assert read_certificate(path).digest == certificate.digest
+    code = main(["simulate", str(path), "--out", str(tmp_path / "run"), "--t-end", "0.2", "--json"])
+    captured = capsys.readouterr()
+    assert code == 0
+    payload = json.loads(captured.out)
+    assert payload["metrics"]["t_end"] == 0.2 and set(payload["metrics"]) >= {"asde", "acdn", "cdn", "nbcdc"}
+    assert "leader and DFTO" in captured.err and "followers" in captured.err
