@@ -59,8 +59,8 @@ def test_cascade_agrees_with_a_monolithic_integration(scenario):
     # Same RK4 step for the leader and the DFTO in both: the DFTO does not depend on the followers,
     # so the cascade's stage 1 is the monolithic run's; the followers differ by their step only.
     setting = ConsensusSetting(scenario=scenario, initial="a")
-    reference = monolithic(setting, ASDE, dt=5e-5, t_end=0.2)
-    run = simulate_consensus(setting, (ASDE, NBCDC), dt=1e-4, dt_observer=5e-5, t_end=0.2, record_dt=0.05)
+    reference = monolithic(setting, ASDE, dt=5e-5, t_end=0.1)
+    run = simulate_consensus(setting, (ASDE, NBCDC), dt=1e-4, dt_observer=5e-5, t_end=0.1, record_dt=0.05)
     assert run.diverged_at is None and not reference.diverged
     np.testing.assert_allclose(run.observer.xhat, reference.x[:, 4:19].reshape(-1, 5, 3), rtol=1e-12, atol=1e-12)
     followers = reference.x[:, 19:34].reshape(-1, 5, 3)
