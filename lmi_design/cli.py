@@ -113,6 +113,18 @@ def _progress(args: argparse.Namespace):
     return lambda message: print(f"  … {message}", file=sys.stderr, flush=True)
 
 
+def _report_outcome(args: argparse.Namespace, outcome: Any) -> int:
+    """Write the certificate of a closed-form design's outcome (if certified) and report it."""
+    path = None
+    if outcome.certificate is not None:
+        path = write_certificate(outcome.certificate, Path(args.out or f"{args.command}.cert.json"))
+    _emit(args, outcome.payload(path), outcome.text(path))
+    if path is None:
+        print(f"design-gains: not certified: {outcome.analysis.message()}", file=sys.stderr)
+        return EXIT_NOT_CERTIFIED
+    return EXIT_OK
+
+
 def _run_bipartite_switching(args: argparse.Namespace) -> int:
     module = importlib.import_module("lmi_design.designs.bipartite_switching")
     if args.solver is not None:
@@ -125,15 +137,7 @@ def _run_bipartite_switching(args: argparse.Namespace) -> int:
             raise _BadInput(f"--topologies: cannot read {args.topologies!r} ({exc.strerror})") from exc
     spec = module.spec_from_config(_load_config(args.command, args.config), topologies_text=text,
                                    dwell_time=args.dwell_time)
-    outcome = module.run(spec, plot_dir=args.plot_dwell)
-    path = None
-    if outcome.certificate is not None:
-        path = write_certificate(outcome.certificate, Path(args.out or f"{args.command}.cert.json"))
-    _emit(args, outcome.payload(path), outcome.text(path))
-    if path is None:
-        print(f"design-gains: not certified: {outcome.analysis.message()}", file=sys.stderr)
-        return EXIT_NOT_CERTIFIED
-    return EXIT_OK
+    return _report_outcome(args, module.run(spec, plot_dir=args.plot_dwell))
 
 
 def _run_consensus_asde(args: argparse.Namespace) -> int:
@@ -141,15 +145,7 @@ def _run_consensus_asde(args: argparse.Namespace) -> int:
     if args.solver is not None:
         raise _BadInput("--solver: consensus-asde solves nothing (closed-form conditions)")
     spec = module.ConsensusAsdeSpec.from_dict(_load_config(args.command, args.config, args.example))
-    outcome = module.run(spec)
-    path = None
-    if outcome.certificate is not None:
-        path = write_certificate(outcome.certificate, Path(args.out or f"{args.command}.cert.json"))
-    _emit(args, outcome.payload(path), outcome.text(path))
-    if path is None:
-        print(f"design-gains: not certified: {outcome.analysis.message()}", file=sys.stderr)
-        return EXIT_NOT_CERTIFIED
-    return EXIT_OK
+    return _report_outcome(args, module.run(spec))
 
 
 def _run_design(args: argparse.Namespace) -> int:

@@ -39,7 +39,7 @@ from lmi_design.registry import example_text
 from sims.xiong2025_certificate import setting_from_certificate
 from sims.xiong2025_loop import ConsensusSetting, simulate_followers, simulate_observer
 from sims.xiong2025_metrics import consensus_metrics, paper_comparison
-from sims.xiong2025_plots import plot_all, plot_estimation
+from sims.xiong2025_plots import plot_all
 
 np.set_printoptions(precision=4, suppress=True)
 out = Path(tempfile.mkdtemp(prefix="consensus_asde_"))

@@ -1,5 +1,6 @@
 """The Agg-canvas figure helpers shared by the figure modules (:mod:`sims.plots`,
-:mod:`sims.containment_plots`, :mod:`sims.bipartite_plots`, :mod:`sims.bipartite_space_plots`).
+:mod:`sims.containment_plots`, :mod:`sims.bipartite_plots`, :mod:`sims.bipartite_space_plots`,
+:mod:`sims.xiong2025_plots`).
 
 A figure is a :class:`~matplotlib.figure.Figure` on its own
 :class:`~matplotlib.backends.backend_agg.FigureCanvasAgg`: no pyplot state, no GUI backend, no global
@@ -9,6 +10,7 @@ PNG through :func:`sims.record.atomic_write` (temporary file + rename).
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -35,6 +37,32 @@ def new_figure(size: tuple[float, float] = (7.0, 4.5)) -> Figure:
 def save_png(figure: Figure, path: str | os.PathLike) -> Path:
     """Write ``figure`` as a PNG (120 dpi) to ``path`` atomically; return the file written."""
     return atomic_write(path, lambda temporary: figure.savefig(temporary, format="png", dpi=120))
+
+
+def time_axes(n: int, title: str, *, xlabel: str = "t [s]") -> tuple[Figure, np.ndarray]:
+    """A figure of ``n`` stacked axes sharing the time axis, with ``title``."""
+    figure = new_figure((7.5, 1.0 + 2.3 * n))
+    axes = figure.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
+    axes[-1].set_xlabel(xlabel)
+    figure.suptitle(title)
+    return figure, axes
+
+
+#: A symlog axis is used when the peak exceeds this many times the median magnitude.
+DECADES = 100.0
+
+
+def symlog_threshold(values: np.ndarray) -> float | None:
+    """The linear range of a symlog axis when ``values`` span decades (peak > 100 × median), else ``None``."""
+    magnitude = np.abs(values[np.isfinite(values)])
+    if magnitude.size == 0:
+        return None
+    peak, typical = float(magnitude.max()), float(np.median(magnitude))
+    if peak == 0 or peak <= DECADES * typical:
+        return None
+    # the bulk of the curve stays linear, the initial peak is compressed; a power of ten keeps the
+    # ticks at ±linthresh apart from those of the logarithmic part
+    return 10.0 ** math.ceil(math.log10(max(typical, peak * 1e-4)))
 
 
 def gaps_at_zero(values: np.ndarray) -> np.ndarray:

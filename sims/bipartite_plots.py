@@ -38,7 +38,7 @@ from sims._bipartite_figures import (
     positive_number,
     switch_times,
 )
-from sims._figures import gaps_at_zero, new_figure, save_png
+from sims._figures import gaps_at_zero, new_figure, save_png, symlog_threshold, time_axes
 from sims.bipartite_space_plots import plot_plane, plot_space
 from sims.bipartite_switching import BipartiteRun
 from stability.errors import SpecError
@@ -53,8 +53,6 @@ __all__ = [
     "plot_nn_approximation",
 ]
 
-# A control whose peak exceeds its median magnitude this many times is drawn on a symlog axis.
-_DECADES = 100.0
 _SWITCH_STYLE = dict(color="0.55", linewidth=0.6, zorder=0)
 
 
@@ -77,14 +75,6 @@ def _mark_switches(axis, instants: np.ndarray) -> None:
         axis.axvline(instant, label="switch" if k == 0 else None, **_SWITCH_STYLE)
 
 
-def _time_axes(n: int, title: str):
-    figure = new_figure((7.5, 1.0 + 2.3 * n))
-    axes = figure.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
-    axes[-1].set_xlabel("t")
-    figure.suptitle(title)
-    return figure, axes
-
-
 def _finish(axes, instants: np.ndarray) -> None:
     for axis in axes:
         _mark_switches(axis, instants)
@@ -101,8 +91,8 @@ def _per_coordinate(run: BipartiteRun, values: np.ndarray, path: str | os.PathLi
     """Followers' ``values`` (T, N, n) per coordinate; optional leaders (black) and dashed companions."""
     N, n = values.shape[1:]
     colours, labels = follower_colours(N, signs), follower_labels(N, signs)
-    linthresh = _symlog_threshold(values) if symlog else None
-    figure, axes = _time_axes(n, title)
+    linthresh = symlog_threshold(values) if symlog else None
+    figure, axes = time_axes(n, title, xlabel="t")
     for c, axis in enumerate(axes):
         for i in range(N):
             axis.plot(run.t, values[:, i, c], color=colours[i], linewidth=0.9, label=labels[i])
@@ -119,19 +109,6 @@ def _per_coordinate(run: BipartiteRun, values: np.ndarray, path: str | os.PathLi
         axes[0].plot([], [], color="0.3", linestyle="--", label="θ̂_iᵀδ_i (dashed)")
     _finish(axes, switch_times(run, dwell_time))
     return save_png(figure, path)
-
-
-def _symlog_threshold(values: np.ndarray) -> float | None:
-    """The linear range of a symlog axis when ``values`` span decades, else ``None`` (a linear axis)."""
-    magnitude = np.abs(values[np.isfinite(values)])
-    if magnitude.size == 0:
-        return None
-    peak, typical = float(magnitude.max()), float(np.median(magnitude))
-    if peak == 0 or peak <= _DECADES * typical:
-        return None
-    # the bulk of the curve stays linear, the initial peak is compressed; a power of ten keeps the
-    # ticks at ±linthresh apart from those of the logarithmic part
-    return 10.0 ** math.ceil(math.log10(max(typical, peak * 1e-4)))
 
 
 def plot_channels(run: BipartiteRun, path: str | os.PathLike, *, quantity: str = "p",
@@ -250,7 +227,7 @@ def plot_error_comparison(runs: Mapping[str, BipartiteRun], path: str | os.PathL
             raise SpecError(f"runs[{label!r}]", f"expected a BipartiteRun, got {type(run).__name__}")
     threshold = positive_number("threshold", threshold)
     dwell_time = positive_number("dwell_time", dwell_time, optional=True)
-    figure, axes = _time_axes(2, title)
+    figure, axes = time_axes(2, title, xlabel="t")
     for k, (label, run) in enumerate(runs.items()):
         for axis, errors in zip(axes, (run.p_error, run.v_error)):
             norm = np.sqrt(np.sum(errors * errors, axis=(1, 2)))

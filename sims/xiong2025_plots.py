@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sims._figures import gaps_at_zero, new_figure, save_png
+from sims._figures import DECADES, gaps_at_zero, new_figure, save_png, symlog_threshold, time_axes
 from sims.xiong2025_controller import Compensation
 from sims.xiong2025_loop import ConsensusRun
 from sims.xiong2025_metrics import TRACKING_THRESHOLD, ConsensusMetrics, ControllerMetrics, consensus_metrics
@@ -50,8 +50,6 @@ FIGURE_FILES = ("estimation.png", "tracking.png", "errors_inputs.png", "disturba
 _PAPER_FOLLOWER = {1: 4, 2: 5}
 # One colour per controller, the same in every figure; the proposed ASDE drawn heavier.
 _CONTROLLER_COLOURS = {"asde": "C3", "acdn": "C1", "cdn": "C2", "nbcdc": "C0"}
-# Values spanning more than this ratio are drawn on a logarithmic (ITAE) or symlog (input) axis.
-_DECADES = 100.0
 _BOUND_STYLE = dict(color="k", linestyle="-.", linewidth=1.0)
 
 
@@ -122,14 +120,6 @@ def _controller_style(k: int, name: str) -> dict:
                 label=_controller_label(name))
 
 
-def _time_axes(n: int, title: str):
-    figure = new_figure((7.5, 1.0 + 2.3 * n))
-    axes = figure.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
-    axes[-1].set_xlabel("t [s]")
-    figure.suptitle(title)
-    return figure, axes
-
-
 def _finish(axes) -> None:
     for axis in axes:
         axis.grid(True, which="both", alpha=0.3)
@@ -141,17 +131,6 @@ def _finish(axes) -> None:
 def _finite_positive(values: np.ndarray) -> np.ndarray:
     """Values a log axis can show; zeros and non-finite values become gaps (NaN)."""
     return gaps_at_zero(np.where(np.isfinite(values), values, np.nan))
-
-
-def _symlog_threshold(values: np.ndarray) -> float | None:
-    """The linear range of a symlog axis when ``values`` span decades (peak > 100 × median), else ``None``."""
-    magnitude = np.abs(values[np.isfinite(values)])
-    if magnitude.size == 0:
-        return None
-    peak, typical = float(magnitude.max()), float(np.median(magnitude))
-    if peak == 0 or peak <= _DECADES * typical:
-        return None
-    return 10.0 ** math.ceil(math.log10(max(typical, peak * 1e-4)))
 
 
 # --- figures ---------------------------------------------------------------------------------------
@@ -191,7 +170,7 @@ def plot_estimation(run: ConsensusRun, path: str | os.PathLike, *, threshold: fl
     threshold = finite_number(threshold, "threshold", low=0.0)
     bound = _check_bound(bound)
     t, observer = run.t, run.observer
-    figure, axes = _time_axes(2, title or f"leader output estimation (DFTO), {_setting_label(run)}")
+    figure, axes = time_axes(2, title or f"leader output estimation (DFTO), {_setting_label(run)}")
     for i in range(observer.xhat.shape[1]):
         axes[0].plot(t, observer.xhat[:, i, 0], color=f"C{i % 10}", linewidth=0.9, linestyle="--",
                      label=f"x̂^{i + 1}_01")
@@ -240,7 +219,7 @@ def plot_tracking(run: ConsensusRun, path: str | os.PathLike, *, compensation: C
     run = _check_run(run)
     k = _check_compensation(run, compensation)
     name = _controller_label(run.compensations[k].value)
-    figure, axes = _time_axes(1, title or f"leader output tracking ({name}), {_setting_label(run)}")
+    figure, axes = time_axes(1, title or f"leader output tracking ({name}), {_setting_label(run)}")
     axis = axes[0]
     for i in range(run.x.shape[2]):
         axis.plot(run.t, run.x[:, k, i, 0], color=f"C{i % 10}", linewidth=1.0, label=f"x_{i + 1}1")
@@ -276,7 +255,7 @@ def plot_errors_inputs(run: ConsensusRun, path: str | os.PathLike, *, follower: 
     """
     run = _check_run(run)
     i = _check_follower(run, follower)
-    figure, axes = _time_axes(2, title or f"follower {i + 1}: tracking error and control input, "
+    figure, axes = time_axes(2, title or f"follower {i + 1}: tracking error and control input, "
                                           f"{_setting_label(run)}")
     error = run.tracking_error
     for k, compensation in enumerate(run.compensations):
@@ -285,7 +264,7 @@ def plot_errors_inputs(run: ConsensusRun, path: str | os.PathLike, *, follower: 
         axes[1].plot(run.t, run.u[:, k, i], **style)
     axes[0].axhline(0.0, color="0.5", linewidth=0.6, zorder=0)
     axes[0].set_ylabel(f"x_{i + 1}1 − x_01 [rad]")
-    linthresh = _symlog_threshold(run.u[:, :, i])
+    linthresh = symlog_threshold(run.u[:, :, i])
     if linthresh is not None:
         axes[1].set_yscale("symlog", linthresh=linthresh)
     axes[1].set_ylabel(f"u_{i + 1}")
@@ -322,7 +301,7 @@ def plot_disturbance(run: ConsensusRun, path: str | os.PathLike, *, follower: in
     i = _check_follower(run, follower)
     k = _check_compensation(run, compensation)
     compensation = run.compensations[k].value
-    figure, axes = _time_axes(3, title or f"disturbance observation (FTDO, {_controller_label(compensation)}), "
+    figure, axes = time_axes(3, title or f"disturbance observation (FTDO, {_controller_label(compensation)}), "
                                           f"follower {i + 1}, {_setting_label(run)}")
     colour = _controller_style(k, compensation)["color"]
     for j, axis in enumerate(axes):
@@ -371,7 +350,7 @@ def plot_itae(metrics_or_run: ConsensusMetrics | ConsensusRun, path: str | os.Pa
     figure = new_figure((7.5, 4.0))
     axis = figure.subplots()
     positive = values[values > 0]
-    log = positive.size > 0 and positive.max() > _DECADES * positive.min()
+    log = positive.size > 0 and positive.max() > DECADES * positive.min()  # more than two decades: log axis
     for k, name in enumerate(names):
         style = _controller_style(k, name)
         offsets = np.arange(n_followers) + (k - (n_controllers - 1) / 2) * width

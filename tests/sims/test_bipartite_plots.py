@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
+from sims._figures import symlog_threshold
 from sims import bipartite_plots as bp
 from sims._bipartite_figures import follower_labels, switch_times
 from stability.errors import SpecError
@@ -58,9 +59,9 @@ def test_switches_from_dwell_time_or_topology(planar):
 
 def test_symlog_only_when_the_control_spans_decades():
     decaying = np.concatenate([[3000.0], np.linspace(2.0, 0.1, 99)])[:, None, None]
-    assert bp._symlog_threshold(decaying) == 10.0 ** np.ceil(np.log10(np.median(decaying)))
-    assert bp._symlog_threshold(np.linspace(-5.0, 5.0, 100)[:, None, None]) is None
-    assert bp._symlog_threshold(np.zeros((10, 1, 1))) is None
+    assert symlog_threshold(decaying) == 10.0 ** np.ceil(np.log10(np.median(decaying)))
+    assert symlog_threshold(np.linspace(-5.0, 5.0, 100)[:, None, None]) is None
+    assert symlog_threshold(np.zeros((10, 1, 1))) is None
 
 
 def test_many_followers_and_a_large_control(many_followers, tmp_path):
