@@ -1,4 +1,5 @@
-"""Validation of the initial-state and parameter arrays of the sims scenarios (errors name the field)."""
+"""Array helpers of the sims scenarios: validation of initial states and parameters (errors name the field),
+and the signed power ``sig`` of the fixed-time laws."""
 
 from __future__ import annotations
 
@@ -35,3 +36,15 @@ def time_array(t: ArrayLike) -> np.ndarray:
     if np.any(np.diff(times) <= 0):
         raise SpecError("t", "expected strictly increasing times")
     return times
+
+
+def sig(x: ArrayLike, p: float | np.ndarray) -> np.ndarray:
+    """``⌈x⌋^p = |x|^p sign x``, elementwise (``p`` broadcast against ``x``).
+
+    Examples
+    --------
+    >>> sig([-4.0, 0.0, 9.0], 0.5).tolist()
+    [-2.0, 0.0, 3.0]
+    """
+    x = np.asarray(x, dtype=float)
+    return np.copysign(np.abs(x) ** p, x)

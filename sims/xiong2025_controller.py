@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from sims._arrays import sig
 from stability.errors import DimensionError, SpecError
 from stability.xiong2025_example import XIONG2025_PARAMETERS
 
@@ -46,18 +47,6 @@ __all__ = ["sig", "Compensation", "NBCDC", "CDN", "ACDN", "ASDE", "REMARK8_LAMBD
 
 #: λ of the adaptive factor ``1 − e^{−λ|e|}`` (xiong2025 Remark 8).
 REMARK8_LAMBDA = XIONG2025_PARAMETERS.lambda_
-
-
-def sig(x: ArrayLike, p: float) -> np.ndarray:
-    """``⌈x⌋^p = |x|^p sign x``, elementwise.
-
-    Examples
-    --------
-    >>> sig([-4.0, 0.0, 9.0], 0.5).tolist()
-    [-2.0, 0.0, 3.0]
-    """
-    x = np.asarray(x, dtype=float)
-    return np.copysign(np.abs(x) ** p, x)
 
 
 def _lambda(value: object) -> float:

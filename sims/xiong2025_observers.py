@@ -60,6 +60,7 @@ from typing import Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from sims._arrays import sig
 from stability._checks import finite_number
 from stability.errors import DimensionError, SpecError
 from stability.xiong2025_example import XIONG2025_NETWORK, XIONG2025_PARAMETERS, leader_gain_lambda_min, \
@@ -74,10 +75,6 @@ ModelFunction = Callable[[int, np.ndarray], ArrayLike]
 LAMBDA_MIN = leader_gain_lambda_min(XIONG2025_NETWORK)
 #: FTDO gains of Remark 8, ``k_1 … k_8`` (l = 4): ``s⁴ + 24s³ + 216s² + 864s + 1296 = (s + 6)⁴``.
 PAPER_FTDO_GAINS = XIONG2025_PARAMETERS.k
-
-
-def _sig(x: np.ndarray, p: float | np.ndarray) -> np.ndarray:
-    return np.sign(x) * np.abs(x) ** p
 
 
 def _array(name: str, value: ArrayLike, shape: tuple[int, ...], what: str) -> np.ndarray:
@@ -399,7 +396,7 @@ class FTDO:
         chain = np.zeros(z.shape)
         chain[..., :-1] = z[..., 1:]
         chain[..., 0] += model
-        return chain - (self.gains[..., 0::2] * _sig(e, rho) + self.gains[..., 1::2] * _sig(e, varrho))
+        return chain - (self.gains[..., 0::2] * sig(e, rho) + self.gains[..., 1::2] * sig(e, varrho))
 
 
 def ftdo_rhs(z: ArrayLike, x: ArrayLike, model: ArrayLike, gains: ArrayLike, rho: float, varrho: float) -> np.ndarray:

@@ -4,6 +4,8 @@ Runs are short toys (≤ 1 s of simulated time) or hand-made from them.
 """
 
 import dataclasses
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,6 +13,10 @@ import pytest
 from sims.bipartite_laws import BipartiteGains, kang2025_leader_input, kang2025_rbf
 from sims.bipartite_switching import BipartiteScenario, simulate_bipartite
 from stability.network import Network
+
+# bipartite_toys.py (the toy setting of the Lyapunov and metrics tests) sits next to this file.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bipartite_toys import toy_scenario  # noqa: E402
 
 GAINS = BipartiteGains(alpha=1.0, beta=2.0, a=0.5, b=1.5, kappa=(0.1, 0.1, 0.1, 0.1, 0.01, 0.01), nu=1.0, rho=1.0,
                        sign_gain=0.0)
@@ -52,3 +58,10 @@ def many_followers(planar):
                                v=np.concatenate([followers(), run.v[:, 1:]], axis=1), p_error=followers(),
                                v_error=followers(), uncertainty=followers(), estimate=followers(), control=control)
     return many, np.repeat([1.0, -1.0], 6)
+
+
+@pytest.fixture(scope="session")
+def toy():
+    """bipartite_toys.toy_scenario() run for 1.5 s (two switches)."""
+    s = toy_scenario()
+    return s, simulate_bipartite(s, dt=1e-3, t_end=1.5, record_every=10)

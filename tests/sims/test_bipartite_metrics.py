@@ -27,35 +27,10 @@ from sims.bipartite_metrics import (
     nn_error_summary,
     table5_comparison,
 )
-from sims.bipartite_laws import BipartiteGains, ConventionalGains, kang2025_rbf
-from sims.bipartite_switching import BipartiteScenario, simulate_bipartite
+from sims.bipartite_laws import ConventionalGains
 from stability.errors import DimensionError, SpecError
-from stability.network import Network
 
-GAINS = BipartiteGains(alpha=1.0, beta=2.0, a=0.5, b=1.5, kappa=(0.1, 0.1, 0.1, 0.1, 0.01, 0.01), nu=2.0,
-                       rho=1.0, sign_gain=0.0)
-# Follower 2 antagonistic to follower 1 (Y = [1, −1]); the leader link moves from F1 to F2 at each switch.
-TOPOLOGIES = (Network.from_edges([[1, 2, -1.0], [2, 1, -1.0], [1, 3, 1.0]], n_followers=2, n_leaders=1),
-              Network.from_edges([[1, 2, -2.0], [2, 1, -2.0], [2, 3, -1.0]], n_followers=2, n_leaders=1))
-
-
-def toy_scenario(**overrides) -> BipartiteScenario:
-    values = dict(topologies=TOPOLOGIES, dwell_time=0.5, gains=GAINS, rbf=kang2025_rbf(),
-                  amplitude=np.full((2, 2), 0.3), frequency=np.full((2, 2), 0.5),
-                  p0=[[1.0, -1.0], [0.5, 0.2], [0.3, 0.1]], v0=np.zeros((3, 2)), leader_input=lambda t: np.zeros(2))
-    values.update(overrides)
-    return BipartiteScenario(**values)
-
-
-@pytest.fixture(scope="module")
-def toy():
-    s = toy_scenario()
-    return s, simulate_bipartite(s, dt=1e-3, t_end=1.5, record_every=10)
-
-
-def errors_run(t, p, v=None):
-    p = np.asarray(p, dtype=float)
-    return SimpleNamespace(t=np.asarray(t, dtype=float), p_error=p, v_error=np.zeros_like(p) if v is None else v)
+from bipartite_toys import GAINS, errors_run  # tests/sims (see conftest.py)
 
 
 # --- Table 5 metrics ---------------------------------------------------------------------------------
