@@ -3,10 +3,12 @@ row-wise compensations, the DFTO with the paper's and with Theorem 1's gains, ba
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from sims import xiong2025_plant as plant
 from sims.engine import SimulationOptions, simulate
-from sims.xiong2025_controller import ASDE, NBCDC, control, initial_filter_state
+from sims.xiong2025_controller import ASDE, NBCDC, Compensation, _compensate, control, initial_filter_state
 from sims.xiong2025_loop import (COMPENSATIONS, ConsensusSetting, simulate_consensus,
                                  simulate_followers, simulate_observer)
 from sims.xiong2025_observers import DFTO, FTDO, ftdo_initial
@@ -129,3 +131,20 @@ def test_divergence_is_reported_not_raised():
     assert run.diverged_at is not None and run.diverged_at < 0.5
     with pytest.raises(SpecError, match="diverged"):
         simulate_followers(setting, run, dt=1e-3, t_end=0.001)
+
+
+_values = st.floats(-50, 50, allow_nan=False, allow_infinity=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.sampled_from(list(Compensation)), _values, _values), min_size=1, max_size=12),
+       st.floats(0, 20))
+def test_row_wise_compensation_is_each_rows_own_term(rows, lambda_):
+    # control() evaluates all rows through one basis (d̂, s, E·s, E·d̂); each row must equal its
+    # compensation's own formula (Compensation.term), whatever the mix of rows.
+    kinds = tuple(r[0] for r in rows)
+    e = np.array([[r[1]] * 3 for r in rows])
+    dhat = np.array([[r[2]] * 3 for r in rows])
+    together = _compensate(kinds, e, dhat, lambda_)
+    for k, kind in enumerate(kinds):
+        np.testing.assert_allclose(together[k], kind.term(e[k], dhat[k], lambda_), rtol=1e-12, atol=1e-12)
