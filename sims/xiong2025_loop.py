@@ -419,8 +419,9 @@ def simulate_followers(setting: ConsensusSetting, observer: ObserverRun,
         out = control(x, xc, np.tile(estimate[:, 0], n_c), np.tile(estimate[:, 1], n_c), z[..., 1],
                       plant.drift(x, arm, scales), g, gains, per_row)
         d = plant.disturbance(t, n_c * n)  # the same disturbance on every controller's copy
-        x_dot = plant.follower_rhs(x, out.u, d, scales, arm)
-        z_dot = ftdo.rhs(z, x, plant.follower_model(x, out.u, scales, arm))
+        nominal = plant.follower_model(x, out.u, scales, arm)  # known to the FTDO; the plant adds d
+        x_dot = nominal + d
+        z_dot = ftdo.rhs(z, x, nominal)
         return np.concatenate([x_dot.ravel(), z_dot.ravel(), out.xc_dot.ravel()])
 
     _, x_start, xhat_start = setting.initial_state()
