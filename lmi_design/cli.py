@@ -268,9 +268,10 @@ def _run_simulate(args: argparse.Namespace) -> int:
     result = scenario.simulate_certificate(certificate, out_dir=out, **options)
     metrics = dict(result.metrics)
     files = [str(p) for p in result.paths]
+    # A scenario may give a readable summary; the full metrics are in metrics.json (and in --json).
+    body = scenario.summary(metrics) if hasattr(scenario, "summary") else json.dumps(metrics, indent=2, sort_keys=True)
     _emit(args, {"out": str(out), "files": files, "metrics": metrics, "certificate_verdict": report.verdict.value},
-          f"simulated {certificate.design} (certificate {report.verdict.value}) → {out}\n"
-          + json.dumps(metrics, indent=2, sort_keys=True))
+          f"simulated {certificate.design} (certificate {report.verdict.value}) → {out}\n" + body)
     return EXIT_OK
 
 

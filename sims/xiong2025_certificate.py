@@ -32,7 +32,7 @@ from sims.xiong2025_metrics import TRACKING_THRESHOLD, consensus_metrics, paper_
 from stability.errors import SpecError
 from stability.xiong2025_example import Xiong2025Parameters
 
-__all__ = ["ConsensusResult", "DEFAULT_DT", "DEFAULT_DT_OBSERVER", "DEFAULT_T_END", "setting_from_certificate",
+__all__ = ["ConsensusResult", "DEFAULT_DT", "DEFAULT_DT_OBSERVER", "DEFAULT_T_END", "setting_from_certificate", "summary",
            "setting_from_spec",
            "simulate_certificate"]
 
@@ -140,3 +140,46 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
                           certificate_digest=certificate.digest)
         paths += tuple(plot_all(run, Path(out_dir), metrics=measured, bound=bound))
     return ConsensusResult(run, metrics, paths)
+
+
+def _shown(value: Any, spec: str = ".3g") -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, bool) or isinstance(value, str):
+        return str(value)
+    return format(value, spec)
+
+
+def summary(metrics: dict) -> str:
+    """The human-readable report of :func:`simulate_certificate`'s ``metrics`` (``design-gains simulate``).
+
+    One row per controller (ΣITAE, final error, convergence times at 0.02 / 0.05 / 0.1 rad, largest
+    input), the observers' numbers, and the paper's claims next to ours.
+
+    Examples
+    --------
+    >>> row = {"itae": [1.0, 2.0], "final_tracking_error": 0.01, "max_input": 5.0,
+    ...        "tracking_convergence_times": {"0.02": None, "0.05": 2.5, "0.1": 1.25}}
+    >>> text = summary({"scenario": 1, "initial": "a", "t_end": 10.0, "asde": row, "dfto_convergence_time": 0.9,
+    ...                 "ftdo_error": [0.05, 1e-4, 1e-5], "bounds": {"T_o": 18.8}, "paper_comparison": []})
+    >>> print(text.splitlines()[2])
+    asde              3        0.01     —     2.5    1.25          5
+    """
+    lines = [f"scenario {metrics['scenario']}, initial condition ({metrics['initial']}), {metrics['t_end']:g} s; "
+             "convergence = last time max_i |x_i1 - x_01| is above the threshold (— : still above at the end)",
+             f"{'controller':<10}{'ΣITAE':>9}{'final |e|':>12}{'0.02':>6}{'0.05':>8}{'0.1':>8}{'max |u|':>11}"]
+    for name in ("asde", "acdn", "cdn", "nbcdc"):
+        if name not in metrics:
+            continue
+        m = metrics[name]
+        times = m["tracking_convergence_times"]
+        lines.append(f"{name:<10}{_shown(sum(m['itae'])):>9}{_shown(m['final_tracking_error']):>12}"
+                     f"{_shown(times.get('0.02')):>6}{_shown(times.get('0.05')):>8}{_shown(times.get('0.1')):>8}"
+                     f"{_shown(m['max_input']):>11}")
+    lines.append(f"DFTO convergence {_shown(metrics['dfto_convergence_time'])} s (certified T_o = "
+                 f"{_shown(metrics['bounds'].get('T_o'), '.6g')} s); FTDO error after half the run "
+                 + ", ".join(_shown(v) for v in metrics["ftdo_error"]))
+    for row in metrics.get("paper_comparison", []):
+        lines.append(f"  {row['quantity']:<36} ours {_shown(row['ours']):<8} paper {_shown(row['paper']):<6} "
+                     f"{'holds' if row['holds'] else 'does not hold'}")
+    return "\n".join(lines)
