@@ -24,12 +24,25 @@ Settling-time bounds (every fixed-time lemma, with its comparison system)
 xiong2025 conditions and bounds (Theorems 1-3)
     :data:`XIONG2025_NETWORK`, :func:`leader_gain_matrix`, :class:`Xiong2025Parameters`,
     :data:`XIONG2025_PARAMETERS`, :func:`xiong2025_parameters`, :class:`LeaderBounds`,
-    :func:`ftdo_matrices`, :func:`check_xiong2025_conditions`, :class:`Xiong2025Bounds`, :func:`xiong2025_bounds`
+    :func:`ftdo_matrices`, :func:`check_xiong2025_conditions`, :func:`theorem1_observer_gains`,
+    :class:`Xiong2025Bounds`, :func:`xiong2025_bounds`; the arm of §4 and its leader bounds:
+    :mod:`stability.xiong2025_leader`
+Deferred state constraints (wu2025 §3.1)
+    :class:`ShiftingFunction`, :func:`iota_limit`, :func:`constraint_transform`, :func:`constraint_transform_gradient`,
+    :func:`constraint_transform_bound_rate`, :func:`inverse_constraint_transform`
 Exceptions
     see :mod:`stability.errors`
 """
 
 from stability.balance import BalanceResult, apply_gauge, structural_balance
+from stability.deferred_constraints import (
+    ShiftingFunction,
+    inverse_constraint_transform,
+    iota_limit,
+    constraint_transform,
+    constraint_transform_bound_rate,
+    constraint_transform_gradient,
+)
 from stability.delay_margin import (
     DelayCrossing,
     DelayMarginResult,
@@ -98,6 +111,12 @@ from stability.xiong2025_example import (
 
 __all__ = [
     "apply_gauge",
+    "ShiftingFunction",
+    "inverse_constraint_transform",
+    "iota_limit",
+    "constraint_transform",
+    "constraint_transform_bound_rate",
+    "constraint_transform_gradient",
     "as_matrices",
     "BalanceResult",
     "BipartiteControlParameters",
