@@ -29,7 +29,9 @@ xiong2025 conditions and bounds (Theorems 1-3)
     :mod:`stability.xiong2025_leader`
 Deferred state constraints (wu2025 §3.1)
     :class:`ShiftingFunction`, :func:`iota_limit`, :func:`constraint_transform`, :func:`constraint_transform_gradient`,
-    :func:`constraint_transform_bound_rate`, :func:`inverse_constraint_transform`
+    :func:`constraint_transform_bound_rate`, :func:`inverse_constraint_transform`; §4's graph (our
+    choice for Figure 1): :data:`WU2025_NETWORK`, :data:`WU2025_FACTIONS`, :func:`check_wu2025_graph`,
+    :func:`wu2025_sigma_min`
 Exceptions
     see :mod:`stability.errors`
 """
@@ -92,6 +94,7 @@ from stability.switching_topologies import (
     SwitchingTopologies,
     load_topologies,
 )
+from stability.wu2025_example import WU2025_FACTIONS, WU2025_NETWORK, check_wu2025_graph, wu2025_sigma_min
 from stability.xiong2025_conditions import (
     Xiong2025Bounds,
     check_xiong2025_conditions,
@@ -111,6 +114,10 @@ from stability.xiong2025_example import (
 
 __all__ = [
     "apply_gauge",
+    "WU2025_FACTIONS",
+    "WU2025_NETWORK",
+    "check_wu2025_graph",
+    "wu2025_sigma_min",
     "ShiftingFunction",
     "inverse_constraint_transform",
     "iota_limit",
