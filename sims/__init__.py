@@ -4,7 +4,8 @@ A simulation starts from a certificate and records which certificate (digest)
 it validated.  Scenarios (one module per design, e.g.
 :mod:`sims.delay_stability`, :mod:`sims.containment_delay`, :mod:`sims.bipartite_certificate`) are
 looked up through the design registry; the closed loops they run (:mod:`sims.containment`,
-:mod:`sims.bipartite_switching`) and their metrics, figures and cases are modules of their own.
+:mod:`sims.bipartite_switching`, :mod:`sims.xiong2025_loop`) and their metrics, figures and cases
+are modules of their own. :mod:`sims.it2_fuzzy` holds the interval type-2 fuzzy approximators.
 """
 
 from sims.bipartite_laws import BipartiteGains, ConventionalGains, RBFLayer, kang2025_leader_input, kang2025_rbf
@@ -12,11 +13,14 @@ from sims.bipartite_switching import BipartiteRun, BipartiteScenario, simulate_b
 from sims.containment import ContainmentRun, ContainmentScenario, containment_metrics, simulate_containment
 from sims.delay_stability import ScenarioResult, default_dt, simulate_certificate
 from sims.hull import hull_distance, hull_distances
+from sims.it2_fuzzy import IT2FuzzySystem
 from sims.engine import SimulationOptions, Trajectory, simulate
 from sims.history import DelayHistory
 from sims.metrics import decay_rate_estimate, iae, itae, mae, rmse, segment_norm, settling_time
 from sims.plots import plot_norm
 from sims.record import atomic_write, json_ready, write_run
+from sims.xiong2025_loop import ConsensusRun, ConsensusSetting, simulate_consensus
+from sims.xiong2025_metrics import consensus_metrics
 
 __all__ = [
     "BipartiteGains",
@@ -27,6 +31,11 @@ __all__ = [
     "kang2025_leader_input",
     "kang2025_rbf",
     "simulate_bipartite",
+    "ConsensusRun",
+    "ConsensusSetting",
+    "consensus_metrics",
+    "simulate_consensus",
+    "IT2FuzzySystem",
     "ContainmentRun",
     "ContainmentScenario",
     "containment_metrics",
