@@ -5,7 +5,8 @@ it validated.  Scenarios (one module per design, e.g.
 :mod:`sims.delay_stability`, :mod:`sims.containment_delay`, :mod:`sims.bipartite_certificate`) are
 looked up through the design registry; the closed loops they run (:mod:`sims.containment`,
 :mod:`sims.bipartite_switching`, :mod:`sims.xiong2025_loop`) and their metrics, figures and cases
-are modules of their own. :mod:`sims.it2_fuzzy` holds the interval type-2 fuzzy approximators.
+are modules of their own. :mod:`sims.it2_fuzzy` holds the interval type-2 fuzzy approximators, :mod:`sims.saturation`
+the input saturation and its smooth approximation.
 """
 
 from sims.bipartite_laws import BipartiteGains, ConventionalGains, RBFLayer, kang2025_leader_input, kang2025_rbf
