@@ -218,10 +218,11 @@ def _reporter(progress: Progress | None, label: str, t_end: float) -> Callable[[
     return on_step
 
 
-def _steps(t_end: float, dt: float, what: str) -> int:
-    steps = t_end / dt
+def _steps(span: float, dt: float, what: str, span_name: str) -> int:
+    # span/dt steps; the error names the step (field ``what``) and what it must divide
+    steps = span / dt
     if abs(steps - round(steps)) > 1e-6 * max(1.0, steps):
-        raise SpecError(what, f"expected t_end/{what} to be an integer, got {t_end:g}/{dt:g} = {steps:g}")
+        raise SpecError(what, f"expected {span_name}/{what} to be an integer, got {span:g}/{dt:g} = {steps:g}")
     return int(round(steps))
 
 
@@ -248,10 +249,10 @@ def simulate_observer(setting: ConsensusSetting, *, dt: float = 2e-5, t_end: flo
     dt = finite_number(dt, "dt", low=0.0)
     t_end = finite_number(t_end, "t_end", low=0.0)
     record_dt = dt if record_dt is None else finite_number(record_dt, "record_dt", low=0.0)
-    every = _steps(record_dt, dt, "dt")
-    _steps(t_end, record_dt, "record_dt")
+    every = _steps(record_dt, dt, "dt", "record_dt")
+    _steps(t_end, record_dt, "record_dt", "t_end")
     if setting.scenario == 2:
-        _steps(3.5, dt, "dt")
+        _steps(3.5, dt, "dt", "the step time 3.5")
     arm, n = setting.arm, setting.n_followers
     observer = DFTO(setting.adjacency, setting.pinning, setting.dfto_gains, setting.gamma_sum)
     zero_input = np.zeros(n)
@@ -356,8 +357,7 @@ def _derived(setting: ConsensusSetting, compensations: tuple[Compensation, ...],
     rows = lambda a: a.reshape(n_rows, *a.shape[len(shape):])  # noqa: E731
     scales = np.broadcast_to(np.array(setting.scales), shape)
     estimate = np.broadcast_to(xhat[..., None, :, :], shape + (3,))
-    kinds = np.broadcast_to(np.arange(len(compensations))[:, None], shape[-2:])
-    per_row = tuple(compensations[k] for k in np.broadcast_to(kinds, shape).ravel())
+    per_row = tuple(compensations[k] for k in np.broadcast_to(np.arange(len(compensations))[:, None], shape).ravel())
     dhat = z[..., 1]
     out = control(rows(x), rows(xc), rows(estimate[..., 0]), rows(estimate[..., 1]), rows(dhat),
                   plant.drift(rows(x), setting.arm, scales.ravel()),
@@ -399,8 +399,8 @@ def simulate_followers(setting: ConsensusSetting, observer: ObserverRun,
     if t_end > observer.t[-1] + 1e-9 or observer.diverged_at is not None:
         raise SpecError("observer", f"expected a finite observer run up to t_end = {t_end:g} s, "
                                     f"it ends at {observer.t[-1]:g} s (diverged at {observer.diverged_at})")
-    every = _steps(record_dt, dt, "dt")
-    _steps(t_end, record_dt, "record_dt")
+    every = _steps(record_dt, dt, "dt", "record_dt")
+    _steps(t_end, record_dt, "record_dt", "t_end")
     arm, n, n_c, order = setting.arm, setting.n_followers, len(compensations), setting.params.l
     ftdo = FTDO(setting.params.k, setting.params.rho, setting.params.varrho)
     scales = np.tile(np.array(setting.scales), n_c)
@@ -466,7 +466,7 @@ def simulate_consensus(setting: ConsensusSetting, compensations: Sequence[Compen
     """
     dt = finite_number(dt, "dt", low=0.0)
     dt_observer = finite_number(dt_observer, "dt_observer", low=0.0)
-    _steps(dt / 2, dt_observer, "dt_observer")
+    _steps(dt / 2, dt_observer, "dt_observer", "dt/2")
     observer = simulate_observer(setting, dt=dt_observer, t_end=t_end, record_dt=dt / 2, progress=progress)
     return simulate_followers(setting, observer, compensations, dt=dt, t_end=t_end, record_dt=record_dt,
                               progress=progress)

@@ -112,7 +112,7 @@ def g(j: int, arm: ArmParameters) -> float:
     >>> [g(j, ArmParameters()) for j in (1, 2, 3)]
     [1.0, 1.0, 20.0]
     """
-    return (1.0, 1.0 / arm.D, 1.0 / arm.M)[_channel(j) - 1]
+    return float(arm.input_gains[_channel(j) - 1])
 
 
 def drift(x: ArrayLike, arm: ArmParameters, scale: ArrayLike = 1.0) -> np.ndarray:
@@ -139,7 +139,7 @@ def input_gains(arm: ArmParameters) -> np.ndarray:
     >>> input_gains(ArmParameters()).tolist()
     [1.0, 1.0, 20.0]
     """
-    return arm._input_gains.copy()
+    return arm.input_gains.copy()
 
 
 def model(x: ArrayLike, u: ArrayLike, arm: ArmParameters, scale: ArrayLike = 1.0) -> np.ndarray:
@@ -162,7 +162,7 @@ def model(x: ArrayLike, u: ArrayLike, arm: ArmParameters, scale: ArrayLike = 1.0
     if u.shape != x.shape[:-1]:
         raise DimensionError("u", f"expected shape {x.shape[:-1]} (one input per state row), got {u.shape}")
     shifted = np.concatenate([x[..., 1:_ORDER], u[..., None]], axis=-1)
-    return drift(x, arm, scale) + arm._input_gains * shifted
+    return drift(x, arm, scale) + arm.input_gains * shifted
 
 
 def leader_rhs(x0: ArrayLike, u0: float, arm: ArmParameters) -> np.ndarray:

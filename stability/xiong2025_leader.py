@@ -90,6 +90,11 @@ class ArmParameters:
         gains.setflags(write=False)
         object.__setattr__(self, "_input_gains", gains)
 
+    @property
+    def input_gains(self) -> np.ndarray:
+        """``(g_1, g_2, g_3) = (1, 1/D, 1/M)`` (read-only), the input gains of the arm's three channels."""
+        return self._input_gains
+
 
 def leader_input_bound(reference_bounds: ArrayLike, arm: ArmParameters) -> float:
     r"""A bound ``ū_0`` of the leader's input once it tracks exactly (``x_01 = r``): Theorem 1's ``u_0^max``.

@@ -15,6 +15,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from lmi_design.designs._common import prefixed
 from stability.errors import DimensionError, GraphError, SpecError
 from stability.kang2025_theorem import BipartiteControlParameters
 from stability.switching_topologies import KANG2025_TOPOLOGIES, SwitchingTopologies, load_topologies
@@ -111,11 +112,6 @@ class SimulationSetup:
         return out
 
 
-def _prefixed(exc: SpecError, prefix: str) -> SpecError:
-    message = str(exc)[len(exc.field) + 2:]
-    return SpecError(f"{prefix}.{exc.field}", message)
-
-
 @dataclass(frozen=True, eq=False)
 class BipartiteSwitchingSpec:
     """Spec of the ``bipartite-switching`` design.
@@ -176,7 +172,7 @@ class BipartiteSwitchingSpec:
         try:
             topologies = load_topologies(source)
         except SpecError as exc:
-            raise _prefixed(exc, "topologies") from None
+            raise prefixed(exc, "topologies") from None
         except GraphError as exc:
             raise GraphError(f"topologies: {exc}") from None
         parameters = config["parameters"]
@@ -185,7 +181,7 @@ class BipartiteSwitchingSpec:
         except SpecError as exc:
             if exc.field == "parameters":
                 raise
-            raise _prefixed(exc, "parameters") from None
+            raise prefixed(exc, "parameters") from None
         simulation = SimulationSetup.from_dict(config.get("simulation", {}), n_followers=topologies.n_followers,
                                                n_leaders=topologies.n_leaders)
         return cls(topologies, params, simulation)
@@ -204,7 +200,7 @@ class BipartiteSwitchingSpec:
         try:
             params = BipartiteControlParameters.from_dict({**self.parameters.to_dict(), "dwell_time": dwell_time})
         except SpecError as exc:
-            raise _prefixed(exc, "parameters") from None
+            raise prefixed(exc, "parameters") from None
         return BipartiteSwitchingSpec(self.topologies, params, self.simulation)
 
     @property

@@ -6,7 +6,7 @@ from typing import Any, Callable, Mapping, TypeVar
 
 from stability.errors import SpecError
 
-__all__ = ["check_keys", "largest_accepted"]
+__all__ = ["check_keys", "largest_accepted", "prefixed"]
 
 T = TypeVar("T")
 
@@ -19,6 +19,12 @@ def check_keys(config: Any, allowed: set[str], where: str) -> None:
     if unknown:
         raise SpecError(f"{where}.{unknown[0]}" if where else unknown[0],
                         f"unknown key; expected one of {', '.join(sorted(allowed))}")
+
+
+def prefixed(exc: SpecError, prefix: str) -> SpecError:
+    """The same error, of the same class, with its field under ``prefix`` (``rho`` → ``parameters.rho``)."""
+    message = str(exc)[len(exc.field) + 2:]
+    return type(exc)(f"{prefix}.{exc.field}", message)
 
 
 def largest_accepted(

@@ -15,13 +15,13 @@ depend on the simulation layer).
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 import numpy as np
 
-from lmi_design.designs._common import check_keys
+from lmi_design.designs._common import check_keys, prefixed
+from stability._checks import finite_number
 from stability.errors import DimensionError, GraphError, SpecError
 from stability.network import Network, agent_label
 from stability.xiong2025_conditions import theorem1_observer_gains
@@ -47,19 +47,6 @@ _ARM_KEYS = ("N", "B", "D", "M", "H", "Km")
 _SIMULATION_KEYS = ("t_end", "dt", "dt_observer", "scales", "x_initial", "xhat_initial")
 _PAPER_FOLLOWERS = 5
 _ORDER = 3  # the arm's state channels: angle, speed, current
-
-
-def _prefixed(exc: SpecError, prefix: str) -> SpecError:
-    """The same error class with the field prefixed (``rho`` → ``parameters.rho``)."""
-    message = str(exc)[len(exc.field) + 2:]
-    return type(exc)(f"{prefix}.{exc.field}", message)
-
-
-def _number(value: Any, name: str, *, positive: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-            or (positive and value <= 0):
-        raise SpecError(name, f"expected a finite number{' > 0' if positive else ''}, got {value!r}")
-    return float(value)
 
 
 def _table(value: Any, name: str, shape: tuple[int, ...], what: str) -> np.ndarray:
@@ -129,7 +116,7 @@ def parameters_from_dict(table: Any, where: str, *, base: Xiong2025Parameters | 
     try:
         return Xiong2025Parameters(**values)
     except SpecError as exc:  # DimensionError included: the class is kept
-        raise _prefixed(exc, where) from None
+        raise prefixed(exc, where) from None
 
 
 def gains_from_parameters(params: Xiong2025Parameters) -> dict:
@@ -208,7 +195,7 @@ class ConsensusSimulation:
         values: dict[str, Any] = {}
         for key in ("t_end", "dt", "dt_observer"):
             if key in table:
-                values[key] = _number(table[key], f"simulation.{key}", positive=True)
+                values[key] = finite_number(table[key], f"simulation.{key}", low=0.0)
         if "dt" in values and "dt_observer" in values:
             ratio = values["dt"] / (2.0 * values["dt_observer"])
             if ratio < 0.5 or abs(ratio - round(ratio)) > 1e-6 * ratio:
@@ -362,7 +349,7 @@ class ConsensusAsdeSpec:
         observer_gains = config.get("observer_gains", "theorem1")
         if observer_gains not in OBSERVER_GAINS:
             raise SpecError("observer_gains", f"expected one of {', '.join(OBSERVER_GAINS)}, got {observer_gains!r}")
-        margin = _number(config.get("margin", 1.1), "margin")
+        margin = finite_number(config.get("margin", 1.1), "margin")
         if margin < 1.0:
             raise SpecError("margin", f"expected a finite number >= 1 (× Theorem 1's minimum), got {margin!r}")
         arm_table = config.get("arm", {})
@@ -370,7 +357,7 @@ class ConsensusAsdeSpec:
         try:
             arm = ArmParameters(**arm_table)
         except SpecError as exc:
-            raise _prefixed(exc, "arm") from None
+            raise prefixed(exc, "arm") from None
         parameters = parameters_from_dict(config.get("parameters", {}), "parameters",
                                           base=xiong2025_parameters(int(scenario)), order=_ORDER)
         a, b, network = _graph(config.get("graph", {}))
