@@ -31,7 +31,11 @@ Deferred state constraints (wu2025 §3.1)
     :class:`ShiftingFunction`, :func:`iota_limit`, :func:`constraint_transform`, :func:`constraint_transform_gradient`,
     :func:`constraint_transform_bound_rate`, :func:`inverse_constraint_transform`; §4's graph (our
     choice for Figure 1): :data:`WU2025_NETWORK`, :data:`WU2025_FACTIONS`, :func:`check_wu2025_graph`,
-    :func:`wu2025_sigma_min`
+    :func:`wu2025_sigma_min`; the setting as data (:mod:`stability.wu2025_parameters`,
+    :mod:`stability.wu2025_problem`): :class:`SinusoidSum`, :class:`AttitudeModel`,
+    :class:`StateBounds`, :class:`Wu2025Gains`, :class:`Wu2025Settling`, :func:`wu2025_settling_bound`,
+    :class:`AttitudeProblem`, :data:`WU2025_PROBLEM` and §4's :data:`WU2025_MODEL`,
+    :data:`WU2025_BOUNDS`, :data:`WU2025_LEADER`, :data:`WU2025_INITIAL_ANGLES`, :data:`WU2025_GAINS`
 Exceptions
     see :mod:`stability.errors`
 """
@@ -95,6 +99,20 @@ from stability.switching_topologies import (
     load_topologies,
 )
 from stability.wu2025_example import WU2025_FACTIONS, WU2025_NETWORK, check_wu2025_graph, wu2025_sigma_min
+from stability.wu2025_parameters import (
+    WU2025_BOUNDS,
+    WU2025_GAINS,
+    WU2025_INITIAL_ANGLES,
+    WU2025_LEADER,
+    WU2025_MODEL,
+    AttitudeModel,
+    SinusoidSum,
+    StateBounds,
+    Wu2025Gains,
+    Wu2025Settling,
+    wu2025_settling_bound,
+)
+from stability.wu2025_problem import WU2025_PROBLEM, AttitudeProblem
 from stability.xiong2025_conditions import (
     Xiong2025Bounds,
     check_xiong2025_conditions,
@@ -118,6 +136,19 @@ __all__ = [
     "WU2025_NETWORK",
     "check_wu2025_graph",
     "wu2025_sigma_min",
+    "WU2025_BOUNDS",
+    "WU2025_GAINS",
+    "WU2025_INITIAL_ANGLES",
+    "WU2025_LEADER",
+    "WU2025_MODEL",
+    "WU2025_PROBLEM",
+    "AttitudeModel",
+    "AttitudeProblem",
+    "SinusoidSum",
+    "StateBounds",
+    "Wu2025Gains",
+    "Wu2025Settling",
+    "wu2025_settling_bound",
     "ShiftingFunction",
     "inverse_constraint_transform",
     "iota_limit",
