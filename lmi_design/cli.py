@@ -148,12 +148,22 @@ def _run_consensus_asde(args: argparse.Namespace) -> int:
     return _report_outcome(args, module.run(spec))
 
 
+def _run_attitude_selftriggered(args: argparse.Namespace) -> int:
+    module = importlib.import_module("lmi_design.designs.attitude_selftriggered")
+    if args.solver is not None:
+        raise _BadInput("--solver: attitude-selftriggered solves nothing (closed-form conditions)")
+    spec = module.AttitudeSelftriggeredSpec.from_dict(_load_config(args.command, args.config))
+    return _report_outcome(args, module.run(spec))
+
+
 def _run_design(args: argparse.Namespace) -> int:
     entry = get_design(args.command)
     if args.command == "bipartite-switching":
         return _run_bipartite_switching(args)
     if args.command == "consensus-asde":
         return _run_consensus_asde(args)
+    if args.command == "attitude-selftriggered":
+        return _run_attitude_selftriggered(args)
     spec = entry.spec_type.from_dict(_load_config(args.command, args.config, getattr(args, "example", None)))
     if args.command == "delay-stability" and (args.max_delay or args.compare):
         return _run_max_delay(args, spec)

@@ -24,6 +24,7 @@ _MODULES = {
     "containment-delay": "lmi_design.designs.containment_delay",
     "bipartite-switching": "lmi_design.designs.bipartite_switching",
     "consensus-asde": "lmi_design.designs.consensus_asde",
+    "attitude-selftriggered": "lmi_design.designs.attitude_selftriggered",
 }
 
 

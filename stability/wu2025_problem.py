@@ -23,12 +23,11 @@ from typing import Any
 import numpy as np
 
 from stability.deferred_constraints import iota_limit
-from stability.errors import DimensionError, GraphError, SpecError
+from stability.errors import DimensionError, SpecError
 from stability.network import Network
 from stability.wu2025_example import WU2025_NETWORK, check_wu2025_graph
 from stability.wu2025_parameters import (
     WU2025_BOUNDS,
-    WU2025_GAINS,
     WU2025_INITIAL_ANGLES,
     WU2025_LEADER,
     WU2025_MODEL,

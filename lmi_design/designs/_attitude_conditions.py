@@ -1,0 +1,256 @@
+r"""The conditions and numbers of an ``attitude-selftriggered`` certificate (wu2025), closed form.
+
+One computation for the design and the verifier, from the spec alone:
+
+* :func:`attitude_conditions`: the hypotheses of wu2025's theorem, each with its values and verdict
+  (Assumption 1: every follower reached and ``σmin(L + B) > 0``; structural balance; Assumption 2:
+  the leader inside its angle bounds on a grid of ``[0, t_end]``; the exponents; ``T* ≤ T``;
+  ``ı`` below (11); the self-triggering gains of (36), (39); the saturation level);
+* :func:`lemma1_record`: ``Q1``, ``Q2`` of (48) and Lemma 1's ``t_max`` — **not a proved bound**
+  for this controller (:data:`UNPROVED_REASONS`), so the certificate states ``t_max = null`` and
+  keeps the number under ``t_max_lemma1_unproved``, with ``"proved": false``;
+* :func:`stated_bounds`: what is stated.  Only ``trigger_interval_max`` is a number: the rule (36)
+  sets each execution interval to ``(g tanh(ϵ) + ḡ)/max{Ϝ, |ϵ̇|} < (g + ḡ)/Ϝ`` (``|tanh| < 1``), a
+  fact of the rule that no Lyapunov step enters.  It is the exact rational value of the stored
+  float64 gains rounded up to :data:`DIGITS` significant digits.  The interval's lower bound
+  ``(ḡ − g)/max{Ϝ, sup|ϵ̇*|}`` needs ``sup|ϵ̇*|``, which is not known before a run, so it is a
+  formula (:func:`trigger_record`), never a number.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from decimal import ROUND_CEILING, Decimal, localcontext
+from fractions import Fraction
+from typing import Any
+
+import numpy as np
+
+from stability.deferred_constraints import iota_limit
+from stability.wu2025_example import wu2025_sigma_min
+from stability.wu2025_parameters import wu2025_settling_bound
+from stability.wu2025_problem import AttitudeProblem
+
+__all__ = ["Condition", "DIGITS", "LEADER_GRID_STEP", "UNPROVED_REASONS", "BOUND_KEYS", "attitude_conditions",
+           "leader_margin", "lemma1_record", "trigger_record", "stated_bounds", "round_up"]
+
+#: Significant digits of the stated ``trigger_interval_max``.
+DIGITS = 6
+#: Largest step of the grid on which Assumption 2 is checked [s].
+LEADER_GRID_STEP = 1e-3
+_CHUNK = 1_000_000  # grid points evaluated at once (memory stays bounded for long horizons)
+_AXES = ("phi", "theta", "psi")
+#: Why Lemma 1's ``t_max`` is not a proved bound for wu2025's controller (docs/certificate.md).
+UNPROVED_REASONS = (
+    "(a) wu2025's Step 1 drops the term k_i·˘_iα from the derivative of β_iα1 (β_iα2 = S_iα2 − ℵ_iα1 − ˘_iα, "
+    "so Ṡ_iα1 contains k_i(β_iα2 + ℵ_iα1 + ˘_iα)); (25) therefore omits k_i β_iα1 ˘_iα, which no term dominates",
+    "(b) the self-triggered rule (36) gives |ϵ*(t) − ϵ(t)| ≤ g + ḡ (37) only if |ϵ̇*| does not grow inside an "
+    "execution interval, which nothing guarantees; (38)-(41) rest on it",
+    "(c) Q1 and Q2 need Λ, the adaptation gain of (22) and (33), which §4 does not print "
+    "(ours: Λ = adaptation_gain · I)",
+    "(d) the residual set's P contains unknown constants (the approximation-error bounds and the ideal fuzzy "
+    "weights), so t_max bounds the time to reach a set of unknown size",
+)
+#: The certificate's ``bounds``: ``trigger_interval_max`` stated, the others ``null`` (not proved / not known).
+BOUND_KEYS = ("trigger_interval_max", "trigger_interval_min", "t_max", "constraints_from")
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One hypothesis of wu2025's theorem, evaluated.
+
+    Attributes
+    ----------
+    name : str
+        Short id, e.g. ``"assumption1_graph"``.
+    expression : str
+        The condition in the paper's symbols.
+    values : dict
+        The quantities it uses (JSON values: numbers, lists, strings).
+    holds : bool
+    source : str
+        Where wu2025 states it.
+    """
+
+    name: str
+    expression: str
+    values: dict
+    holds: bool
+    source: str
+
+    @property
+    def verdict(self) -> str:
+        """``holds`` or ``fails``."""
+        return "holds" if self.holds else "fails"
+
+    def record(self) -> dict:
+        """JSON form: expression, values, verdict, required (always: every condition gates), source."""
+        return {"expression": self.expression, "values": dict(self.values), "verdict": self.verdict,
+                "required": True, "source": self.source}
+
+
+def round_up(value: Fraction, digits: int = DIGITS) -> float:
+    """The smallest float64 ``≥ value`` among numbers of ``digits`` significant digits (then up to an ulp).
+
+    Examples
+    --------
+    >>> round_up((Fraction(0.1) + Fraction(0.5)) / 10)  # the double 0.1 is above 1/10
+    0.0600001
+    >>> round_up(Fraction(3, 50))  # exactly 0.06: the double nearest 0.06 is below it
+    0.060000000000000005
+    """
+    with localcontext() as context:
+        context.prec, context.rounding = 60, ROUND_CEILING  # the quotient is ≥ value
+        decimal = Decimal(value.numerator) / Decimal(value.denominator)
+        quantum = Decimal(1).scaleb(decimal.adjusted() - (digits - 1))
+        out = float(decimal.quantize(quantum, rounding=ROUND_CEILING))
+    return out if Fraction(out) >= value else math.nextafter(out, math.inf)
+
+
+def _odd_ratio(x: float) -> str | None:
+    """``"p/r"`` when ``x = p/r`` with ``p``, ``r`` odd (to 1e-9), else ``None`` (then ``β^x`` is not real
+    and sign-preserving for ``β < 0``)."""
+    ratio = Fraction(x).limit_denominator(100_000)
+    odd = abs(float(ratio) - x) < 1e-9 and ratio.numerator % 2 == 1 and ratio.denominator % 2 == 1
+    return f"{ratio.numerator}/{ratio.denominator}" if odd else None
+
+
+def leader_margin(problem: AttitudeProblem, t_end: float) -> dict:
+    """Assumption 2's margin ``min_t min_α min(u_α − y_0α, y_0α − ℓ_α)`` on a grid of ``[0, t_end]``.
+
+    The grid has ``ceil(t_end/1e-3)`` equal steps (step ≤ :data:`LEADER_GRID_STEP`); ``guaranteed`` is
+    ``min_α min(min u_α − max y_0α, min y_0α − max ℓ_α)`` from the sinusoid sums' guaranteed
+    extremes, a lower bound of the margin at every ``t ≥ 0`` (it may be ``≤ 0`` while the leader
+    is inside).
+
+    Examples
+    --------
+    >>> from stability.wu2025_problem import WU2025_PROBLEM
+    >>> m = leader_margin(WU2025_PROBLEM, 20.0)
+    >>> round(m["margin"], 6), m["axis"], m["guaranteed"] > 0, m["grid_step"]
+    (1.000562, 'phi', True, 0.001)
+    """
+    steps = max(1, math.ceil(t_end / LEADER_GRID_STEP - 1e-9))
+    worst, at, axis = math.inf, 0.0, 0
+    for start in range(0, steps + 1, _CHUNK):
+        grid = np.arange(start, min(start + _CHUNK, steps + 1)) * (t_end / steps)
+        for k, (y0, low, up) in enumerate(zip(problem.leader, problem.bounds.angle_lower,
+                                              problem.bounds.angle_upper)):
+            y = y0(grid)
+            margin = np.minimum(up(grid) - y, y - low(grid))
+            index = int(np.argmin(margin))
+            if margin[index] < worst:
+                worst, at, axis = float(margin[index]), float(grid[index]), k
+    guaranteed = min(min(up.minimum() - y0.maximum(), y0.minimum() - low.maximum())
+                     for y0, low, up in zip(problem.leader, problem.bounds.angle_lower, problem.bounds.angle_upper))
+    return {"margin": worst, "t": at, "axis": _AXES[axis], "grid_step": t_end / steps, "t_end": t_end,
+            "guaranteed": float(guaranteed)}
+
+
+def _iota_ratio(problem: AttitudeProblem) -> float:
+    """``max ı/limit`` over every follower and state, the limit (11) recomputed from the bounds at 0."""
+    start = np.stack([np.array(problem.initial_angles), np.array(problem.initial_rates)], axis=1)
+    limit = iota_limit(-problem.bounds.lower(0.0)[None], problem.bounds.upper(0.0)[None], start)
+    return float(np.max(problem.iota() / limit))
+
+
+def attitude_conditions(problem: AttitudeProblem, t_end: float) -> tuple[Condition, ...]:
+    """Every hypothesis of wu2025's theorem for ``problem`` (the leader checked on ``[0, t_end]``).
+
+    Examples
+    --------
+    >>> from stability.wu2025_problem import WU2025_PROBLEM
+    >>> conditions = attitude_conditions(WU2025_PROBLEM, 20.0)
+    >>> [c.name for c in conditions if c.holds] == [c.name for c in conditions], len(conditions)
+    (True, 9)
+    >>> round(conditions[0].values["sigma_min"], 6), conditions[1].values["tau"]
+    (0.564041, [1.0, -1.0, 1.0, -1.0])
+    """
+    g, network = problem.gains, problem.network
+    sigma = wu2025_sigma_min(network)
+    reached = len(network.reachable_followers())
+    n = problem.n_followers
+    leader = leader_margin(problem, t_end)
+    low, high = _odd_ratio(g.exponent_low), _odd_ratio(g.exponent_high)
+    iota = problem.iota()
+    ratio = _iota_ratio(problem)
+    return (
+        Condition("assumption1_graph", "every follower reached from the leader and σmin(L + B) > 0",
+                  {"sigma_min": sigma, "followers_reached": reached, "followers": n},
+                  reached == n and sigma > 0.0, "wu2025 Assumption 1"),
+        Condition("structural_balance", "the signed graph is structurally balanced, factions τ (leader +1)",
+                  {"tau": problem.factions.tolist()}, True, "wu2025 §2.1"),
+        Condition("assumption2_leader", "min_t min_α min(u_α(t) − y_0α(t), y_0α(t) − ℓ_α(t)) > 0 on [0, t_end]",
+                  leader, leader["margin"] > 0.0, "wu2025 Assumption 2"),
+        Condition("exponents", "0 < c < 1 < c̄; 2c − 1 and 2c̄ − 1 ratios of odd integers",
+                  {"c": g.c, "c_bar": g.c_bar, "2c-1": g.exponent_low, "2c_bar-1": g.exponent_high,
+                   "2c-1 as p/r": low, "2c_bar-1 as p/r": high},
+                  0.0 < g.c < 1.0 < g.c_bar and low is not None and high is not None, "wu2025 Lemma 1, (23), (40)"),
+        Condition("deferral_time", "0 < T* ≤ T", {"T_star": g.T_star, "T": g.T}, 0.0 < g.T_star <= g.T,
+                  "wu2025 (10)"),
+        Condition("iota_limit", "ı < min{1, C̲(0)/|L(0)|, C̄(0)/|L(0)|} for every state: max ı/limit < 1",
+                  {"max_ratio": ratio, "iota_min": float(iota.min()), "iota_fraction": g.iota_fraction},
+                  ratio < 1.0 and float(iota.min()) > 0.0, "wu2025 (11)"),
+        Condition("trigger_G", "G ≥ g + ḡ", {"G": g.G, "g + g_bar": g.g + g.g_bar}, g.G >= g.g + g.g_bar,
+                  "wu2025 (39)"),
+        Condition("trigger_interval", "0 < g < 1, ḡ > g, Ϝ > 0 (a positive interval in (36))",
+                  {"g": g.g, "g_bar": g.g_bar, "Fv": g.Fv}, 0.0 < g.g < 1.0 and g.g_bar > g.g and g.Fv > 0.0,
+                  "wu2025 (36)"),
+        Condition("saturation", "ϵ̄ > 0", {"saturation": g.saturation}, g.saturation > 0.0, "wu2025 (3)-(4)"),
+    )
+
+
+def lemma1_record(problem: AttitudeProblem) -> dict:
+    """Lemma 1's ``t_max = 1/(Q1 q (1 − c)) + 1/(Q2 q (c̄ − 1))`` with ``Q1``, ``Q2`` of (48) and every
+    candidate term (:func:`~stability.wu2025_parameters.wu2025_settling_bound`): NOT a proved bound.
+
+    Examples
+    --------
+    >>> from stability.wu2025_problem import WU2025_PROBLEM
+    >>> r = lemma1_record(WU2025_PROBLEM)
+    >>> round(r["t_max_lemma1_unproved"], 1), r["Q1"], r["proved"], len(r["reasons"])
+    (27078.3, 0.02, False, 4)
+    """
+    g = problem.gains
+    s = wu2025_settling_bound(g, problem.n_followers)
+    return {"t_max_lemma1_unproved": s.t_max, "proved": False, "Q1": s.Q1, "Q2": s.Q2,
+            "Q1_terms": dict(s.Q1_terms), "Q2_terms": dict(s.Q2_terms), "q": g.q, "c": g.c, "c_bar": g.c_bar,
+            "V_terms": 15 * problem.n_followers, "adaptation_gain": g.adaptation_gain,
+            "formula": "1/(Q1 q (1 - c)) + 1/(Q2 q (c_bar - 1))", "reasons": list(UNPROVED_REASONS)}
+
+
+def _interval_max(problem: AttitudeProblem) -> Fraction:
+    g = problem.gains
+    return (Fraction(g.g) + Fraction(g.g_bar)) / Fraction(g.Fv)  # exact: the stored doubles, no rounding
+
+
+def trigger_record(problem: AttitudeProblem) -> dict:
+    """The execution interval of (36): its stated upper bound and its lower bound as a formula.
+
+    Examples
+    --------
+    >>> from stability.wu2025_problem import WU2025_PROBLEM
+    >>> r = trigger_record(WU2025_PROBLEM)
+    >>> r["upper"], r["upper_stated"], r["lower_if_rate_at_most_Fv"]
+    (0.06, 0.0600001, 0.04)
+    """
+    g = problem.gains
+    return {"rule": "t_(m+1) - t_m = (g tanh(eps) + g_bar)/max{Fv, |d eps*/dt|}",
+            "upper": float(_interval_max(problem)), "upper_stated": round_up(_interval_max(problem)),
+            "upper_formula": "(g + g_bar)/Fv", "lower_formula": "(g_bar - g)/max{Fv, sup|d eps*/dt|}",
+            "g_bar_minus_g": g.g_bar - g.g, "Fv": g.Fv, "lower_if_rate_at_most_Fv": (g.g_bar - g.g) / g.Fv,
+            "sup_rate_known": False}
+
+
+def stated_bounds(problem: AttitudeProblem) -> dict[str, Any]:
+    """The certificate's ``bounds`` (module docstring): ``trigger_interval_max``, the rest ``None``.
+
+    Examples
+    --------
+    >>> from stability.wu2025_problem import WU2025_PROBLEM
+    >>> stated_bounds(WU2025_PROBLEM)
+    {'trigger_interval_max': 0.0600001, 'trigger_interval_min': None, 't_max': None, 'constraints_from': None}
+    """
+    return {"trigger_interval_max": round_up(_interval_max(problem)), "trigger_interval_min": None, "t_max": None,
+            "constraints_from": None}

@@ -1,0 +1,169 @@
+"""Scenario of the ``attitude-selftriggered`` design: simulate a certificate's problem with every scheme.
+
+The certificate's ``problem`` is an :class:`stability.wu2025_problem.AttitudeProblem` (plus a
+``[simulation]`` table: ``t_end``, default 20 s, and ``dt``, default 1 ms, the paper's). Two runs
+on the same grid:
+
+* the proposed law (:mod:`sims.wu2025_law`) with the three update rules of
+  :func:`sims.wu2025_loop.default_rules` (``stm``, ``etm``, ``ttm``), one batch;
+* the baseline FAETC (:mod:`sims.wu2025_faetc`) with its relative-threshold trigger (``faetc``).
+
+``metrics.json`` (:func:`sims.wu2025_metrics.attitude_metrics`) has, per scheme, the §4
+indicators, the executions, the DTR, the shortest inter-execution times, the largest constraint
+violation after ``T``, the gaps against (37); next to them the paper's Tables 1 and 2 and the
+measured convergence time against Lemma 1's (unproved) ``t_max``. Figures after Figs. 2–13
+(:mod:`sims.wu2025_plots`).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from sims.record import write_run
+from sims.wu2025_loop import AttitudeRun, simulate_attitude
+from sims.wu2025_metrics import PAPER_TABLE1, PAPER_TABLE2, attitude_metrics
+from stability.errors import SpecError
+from stability.wu2025_parameters import wu2025_settling_bound
+from stability.wu2025_problem import AttitudeProblem
+
+__all__ = ["AttitudeResult", "DEFAULT_T_END", "DEFAULT_DT", "simulate_certificate", "simulate_problem", "summary"]
+
+DESIGN_NAME = "attitude-selftriggered"
+#: The paper's horizon [s] (its time-triggered count is 20 001 at 1 ms).
+DEFAULT_T_END = 20.0
+#: The paper's fixed step [s].
+DEFAULT_DT = 1e-3
+_RECORD_EVERY = 10
+
+
+@dataclass(frozen=True)
+class AttitudeResult:
+    """What :func:`simulate_certificate` returns: the merged run, ``metrics.json`` and the files written."""
+
+    run: AttitudeRun
+    metrics: dict
+    paths: tuple[Path, ...]
+
+
+def _printer(progress: bool) -> Callable[[str], None] | None:
+    if not progress:
+        return None
+    return lambda message: print(f"  … {message}", file=sys.stderr, flush=True)
+
+
+def simulate_problem(problem: AttitudeProblem, *, t_end: float = DEFAULT_T_END, dt: float = DEFAULT_DT,
+                     baseline: bool = True, progress: Callable[[str], None] | None = None) -> AttitudeRun:
+    """The proposed law under ``stm``/``etm``/``ttm`` and (``baseline``) the FAETC, merged into one run."""
+    say = progress or (lambda message: None)
+    say("proposed law: stm, etm, ttm")
+    run = simulate_attitude(problem, t_end=t_end, dt=dt, record_every=_RECORD_EVERY, progress=progress)
+    if not baseline:
+        return run
+    from sims.wu2025_faetc import FaetcLaw
+
+    law = FaetcLaw(problem)
+    say("baseline: FAETC")
+    other = simulate_attitude(problem, rules={"faetc": law.rule}, law=law, t_end=t_end, dt=dt,
+                              record_every=_RECORD_EVERY, progress=progress)
+    return AttitudeRun(t=run.t, dt=dt, schemes={**run.schemes, **other.schemes},
+                       diverged=run.diverged or other.diverged, diverged_at=run.diverged_at or other.diverged_at,
+                       wall_time=run.wall_time + other.wall_time, problem=problem, trajectory=run.trajectory)
+
+
+def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None = None, t_end: float | None = None,
+                         progress: bool = False) -> AttitudeResult:
+    """Simulate an ``attitude-selftriggered`` certificate; write ``metrics.json``, the trajectory and the figures.
+
+    Parameters
+    ----------
+    certificate : lmi_design.certificate.Certificate
+    out_dir : path, optional
+        Run record folder (:func:`sims.record.write_run`); nothing is written without it.
+    t_end : float, optional
+        Horizon; default the certificate's ``[simulation] t_end``, else :data:`DEFAULT_T_END`.
+    progress : bool
+        Progress on stderr.
+
+    Raises
+    ------
+    SpecError
+        A certificate of another design.
+    """
+    from sims.wu2025_plots import plot_all
+
+    if certificate.design != DESIGN_NAME:
+        raise SpecError("certificate.design", f"expected {DESIGN_NAME!r}, got {certificate.design!r}")
+    problem = AttitudeProblem.from_dict(certificate.problem)
+    table = certificate.problem.get("simulation", {})
+    horizon = float(t_end if t_end is not None else table.get("t_end", DEFAULT_T_END))
+    dt = float(table.get("dt", DEFAULT_DT))
+    run = simulate_problem(problem, t_end=horizon, dt=dt, progress=_printer(progress))
+    metrics = attitude_metrics(run)
+    metrics["design"] = DESIGN_NAME
+    metrics["settling"] = _settling_comparison(problem, metrics, certificate.bounds)
+    paths: tuple[Path, ...] = ()
+    if out_dir is not None:
+        paths = write_run(out_dir, trajectory=run.trajectory, metrics=metrics, certificate_digest=certificate.digest)
+        paths += plot_all(run, Path(out_dir), metrics=metrics)
+    return AttitudeResult(run, metrics, paths)
+
+
+def _settling_comparison(problem: AttitudeProblem, metrics: dict, bounds: dict) -> dict[str, Any]:
+    """Measured convergence of the proposed scheme against Lemma 1's ``t_max`` (not a proved bound)."""
+    t_max = wu2025_settling_bound(problem.gains, problem.n_followers).t_max
+    stated = bounds.get("t_max_lemma1_unproved")
+    measured = metrics["schemes"]["stm"]["beta1_convergence_time_0.1"]
+    return {"t_max_lemma1_unproved": t_max, "certificate_t_max_lemma1_unproved": stated,
+            "measured_beta1_time_0.1_stm": measured,
+            "t_max_over_measured": None if not measured else t_max / measured,
+            "note": "t_max is Lemma 1's number with (48)'s Q1, Q2; it is not a proved bound for this "
+                    "controller (see the certificate), and the residual set it refers to has an unknown size"}
+
+
+def _total(values: list) -> float:
+    return float(sum(values))
+
+
+def summary(metrics: dict) -> str:
+    """The readable report of ``metrics`` (``design-gains simulate``): one row per scheme, then Tables 1–2.
+
+    Examples
+    --------
+    >>> row = {"iae": [1.0, 1.0], "itae": [2.0, 2.0], "rmse": [0.1, 0.3], "updates_total": 10,
+    ...        "dtr": [[0.01, 0.02]], "min_inter_execution_time": 0.001, "max_constraint_violation_after_T": -1.0,
+    ...        "final_bipartite_error": 0.05, "executions": [[5, 5]], "largest_gap_before_execution": 2.0,
+    ...        "gap_bound_37": 0.6, "share_of_executions_beyond_gap_bound_37": 0.5}
+    >>> text = summary({"t_end": 1.0, "dt": 0.001, "schemes": {"stm": row}, "settling": {}})
+    >>> print(text.splitlines()[2][:40])
+    stm           2        4    0.2       10
+    """
+    lines = [f"{metrics['t_end']:g} s at dt = {metrics['dt']:g} s; violation after T: max(L − u, ℓ − L) over every "
+             "state (≤ 0: inside); e = L − τ y0 (original coordinates)",
+             f"{'scheme':<8}{'ΣIAE':>7}{'ΣITAE':>9}{'RMSE':>7}{'updates':>9}{'DTR max':>9}{'min Δt':>8}"
+             f"{'viol. after T':>15}{'final |e|':>11}{'gap/(g+ḡ)':>11}"]
+    for name, m in metrics["schemes"].items():
+        dtr = max(max(row) for row in m["dtr"])
+        gap = m["largest_gap_before_execution"] / m["gap_bound_37"]
+        lines.append(f"{name:<8}{_total(m['iae']):>7.3g}{_total(m['itae']):>9.3g}{sum(m['rmse']) / len(m['rmse']):>7.3g}"
+                     f"{m['updates_total']:>9d}{dtr:>9.2%}{m['min_inter_execution_time'] or 0:>8.3g}"
+                     f"{m['max_constraint_violation_after_T'] or 0:>15.3g}{m['final_bipartite_error']:>11.3g}"
+                     f"{gap:>11.3g}")
+    for name in ("stm", "faetc"):
+        if name in metrics["schemes"]:
+            ours = metrics["schemes"][name]
+            paper = PAPER_TABLE1[name]
+            lines.append(f"Table 1 {name}: IAE ours " + " ".join(f"{v:.3g}" for v in ours["iae"])
+                         + " | paper " + " ".join(f"{v:.4g}" for v in paper["iae"]))
+    for name in ("stm", "etm"):
+        if name in metrics["schemes"]:
+            lines.append(f"Table 2 {name}: executions ours {sum(map(sum, metrics['schemes'][name]['executions']))}"
+                         f" | paper {sum(map(sum, PAPER_TABLE2[name]))}")
+    settling = metrics.get("settling", {})
+    if settling.get("t_max_lemma1_unproved") is not None:
+        lines.append(f"measured β convergence (0.1, stm) {settling['measured_beta1_time_0.1_stm']} s; Lemma 1's "
+                     f"t_max {settling['t_max_lemma1_unproved']:.6g} s (not a proved bound)")
+    return "\n".join(lines)

@@ -1,0 +1,153 @@
+r"""What a wu2025 run measured: wu2025 §4's indicators, the executions, the constraints, next to the paper.
+
+Per scheme (:func:`scheme_metrics`):
+
+* §4's indicators per follower, on the synchronisation error ``β_iα1`` (16) over the horizon ``T_h``:
+  ``IAE = ∫ Σ_α|β_iα1| dt / 3``, ``ITAE = ∫ t Σ_α|β_iα1| dt / 3``,
+  ``RMSE = √(∫ Σ_α β_iα1² dt / (3 T_h))`` (trapezoidal on the record);
+* the bipartite error in the original coordinates, ``e_iα = L_iα1 − τ_i y_0α`` (what a user
+  flies; the same for every law, whereas ``β`` is in each law's own coordinates): the same three
+  indicators on it (``iae_bipartite``, …), its final value and the time after which it stays below
+  0.1 and 0.05 rad;
+* executions per channel, ``updates_total``, the data transmission rate ``DTR = J_iα/N_TTM``
+  (§4: ``N_TTM`` = the time-triggered count, ``t_end/dt + 1``), the shortest realised and (self-
+  triggered) computed inter-execution times;
+* the largest constraint violation after ``T`` (``max_constraint_violation_after_T``, the largest
+  ``max(L − u, ℓ − L)`` over every angle and rate and ``t ≥ T``: ``≤ 0`` means every state is
+  inside), and the largest violation at ``t = 0`` (the deferral's starting point);
+* the largest gap ``|ϵ* − ϵ|`` before an execution against the ``g + ḡ`` of (37), and the share of
+  time the applied command is saturated.
+
+:data:`PAPER_TABLE1` and :data:`PAPER_TABLE2` are the paper's Tables 1 and 2 as printed.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from sims.metrics import iae, itae, settling_time
+from sims.wu2025_loop import AttitudeRun, SchemeRun
+from sims.wu2025_plant import leader_signals
+
+__all__ = ["scheme_metrics", "attitude_metrics", "PAPER_TABLE1", "PAPER_TABLE2", "ERROR_THRESHOLDS"]
+
+#: Thresholds [rad] of the original-coordinate convergence times.
+ERROR_THRESHOLDS = (0.1, 0.05)
+#: wu2025 Table 1 (per follower F1–F4).
+PAPER_TABLE1 = {
+    "faetc": {"iae": [1.816, 1.552, 2.07, 2.105], "itae": [12.98, 12.89, 12.88, 12.96],
+              "rmse": [0.247, 0.2409, 0.2587, 0.2601]},
+    "stm": {"iae": [0.805, 0.7638, 0.9405, 1.793], "itae": [2.327, 4.111, 1.56, 8.326],
+            "rmse": [0.0846, 0.1233, 0.1104, 0.2075]},
+}
+#: wu2025 Table 2: executions per channel ``J_iα`` (rows F1–F4, columns φ, θ, ψ) in 20 s at 1 ms.
+PAPER_TABLE2 = {
+    "ttm": [[20001] * 3] * 4,
+    "etm": [[1502, 1487, 978], [1455, 1600, 1075], [1512, 1006, 1006], [1564, 1619, 1114]],
+    "stm": [[604, 1036, 550], [900, 971, 690], [914, 1029, 954], [986, 1141, 919]],
+}
+
+
+def _integral(t: np.ndarray, values: np.ndarray) -> float:
+    return float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(t)))
+
+
+def _violation(run: AttitudeRun, scheme: SchemeRun) -> np.ndarray:
+    """``max(L − u, ℓ − L)`` per record, follower, order and axis, (K, N, 2, 3)."""
+    bounds = run.problem.bounds
+    lower = np.moveaxis(bounds.lower(run.t), -1, 0)[:, None]   # (K, 1, 2, 3)
+    upper = np.moveaxis(bounds.upper(run.t), -1, 0)[:, None]
+    states = np.stack([scheme.angles, scheme.rates], axis=-2)   # (K, N, 2, 3)
+    return np.maximum(states - upper, lower - states)
+
+
+def scheme_metrics(run: AttitudeRun, name: str) -> dict[str, Any]:
+    """The metrics of one scheme of ``run`` (module doc); JSON-ready.
+
+    Examples
+    --------
+    >>> from sims.wu2025_loop import simulate_attitude
+    >>> from stability.wu2025_problem import WU2025_PROBLEM
+    >>> run = simulate_attitude(WU2025_PROBLEM, t_end=0.05, record_every=5)
+    >>> m = scheme_metrics(run, "ttm")
+    >>> m["updates_total"], m["dtr"][0][0], len(m["iae"])
+    (612, 1.0, 4)
+    """
+    scheme = run.schemes[name]
+    problem = run.problem
+    t = run.t
+    horizon = float(t[-1] - t[0])
+    abs_sum = np.abs(scheme.beta1).sum(axis=-1) / 3.0                          # (K, N)
+    square_sum = (scheme.beta1 ** 2).sum(axis=-1)
+    y0 = np.moveaxis(leader_signals(problem.leader, t)[0], -1, 0)               # (K, 3)
+    error = scheme.angles - problem.factions[None, :, None] * y0[:, None, :]    # (K, N, 3)
+    worst = np.abs(error).max(axis=(1, 2))
+    e_sum, e_square = np.abs(error).sum(axis=-1) / 3.0, (error ** 2).sum(axis=-1)
+    violation = _violation(run, scheme)
+    after = t >= problem.gains.T - 1e-12
+    n_ttm = int(round(horizon / run.dt)) + 1
+    counts = scheme.counts
+    realised = [float(np.diff(e).min()) for row in scheme.executions for e in row if len(e) > 1]
+    computed = None if scheme.computed_intervals is None else \
+        min((float(v.min()) for row in scheme.computed_intervals for v in row if v.size), default=None)
+    g = problem.gains
+    out: dict[str, Any] = {
+        "iae": [iae(t, abs_sum[:, i]) for i in range(problem.n_followers)],
+        "itae": [itae(t, abs_sum[:, i]) for i in range(problem.n_followers)],
+        "rmse": [math.sqrt(_integral(t, square_sum[:, i]) / (3.0 * horizon)) for i in range(problem.n_followers)],
+        "iae_bipartite": [iae(t, e_sum[:, i]) for i in range(problem.n_followers)],
+        "itae_bipartite": [itae(t, e_sum[:, i]) for i in range(problem.n_followers)],
+        "rmse_bipartite": [math.sqrt(_integral(t, e_square[:, i]) / (3.0 * horizon)) for i in range(problem.n_followers)],
+        "final_beta1": float(np.abs(scheme.beta1[-1]).max()),
+        "final_bipartite_error": float(worst[-1]),
+        "bipartite_error_final_per_follower": np.abs(error[-1]).max(axis=-1).tolist(),
+        "executions": counts.tolist(),
+        "updates_total": int(counts.sum()),
+        "dtr": (counts / n_ttm).tolist(),
+        "time_triggered_count": n_ttm,
+        "min_inter_execution_time": min(realised) if realised else None,
+        "min_computed_interval": computed,
+        "max_constraint_violation_after_T": float(violation[after].max()) if after.any() else None,
+        "max_constraint_violation_at_start": float(violation[0].max()),
+        "largest_gap_before_execution": float(scheme.largest_gap.max()),
+        "gap_bound_37": g.g + g.g_bar,
+        "share_of_executions_beyond_gap_bound_37": _share(scheme, g.g + g.g_bar, t_from=0.0),
+        "share_of_executions_beyond_gap_bound_37_after_T": _share(scheme, g.g + g.g_bar, t_from=g.T),
+        "saturated_share": float(np.mean(np.abs(scheme.applied) >= g.saturation)),
+        "largest_command": float(np.abs(scheme.command).max()),
+    }
+    for threshold in ERROR_THRESHOLDS:
+        out[f"bipartite_convergence_time_{threshold:g}"] = _finite(settling_time(t, worst, threshold=threshold))
+        beta_worst = np.abs(scheme.beta1).max(axis=(1, 2))
+        out[f"beta1_convergence_time_{threshold:g}"] = _finite(settling_time(t, beta_worst, threshold=threshold))
+    return out
+
+
+def _share(scheme: SchemeRun, bound: float, *, t_from: float) -> float | None:
+    """Share of the executions after ``t_from`` whose pre-execution gap exceeded ``bound``."""
+    beyond = total = 0
+    for times_row, gaps_row in zip(scheme.executions, scheme.gaps):
+        for times, gaps in zip(times_row, gaps_row):
+            late = times[1:] >= t_from  # gaps start at the second execution
+            beyond += int(np.sum(gaps[late] > bound))
+            total += int(np.sum(late))
+    return beyond / total if total else None
+
+
+def _finite(value: float) -> float | None:
+    return None if not math.isfinite(value) else float(value)
+
+
+def attitude_metrics(run: AttitudeRun) -> dict[str, Any]:
+    """Every scheme's metrics, the paper's tables and the run's facts; JSON-ready."""
+    return {
+        "schemes": {name: scheme_metrics(run, name) for name in run.schemes},
+        "paper": {"table1": PAPER_TABLE1, "table2": PAPER_TABLE2},
+        "t_end": float(run.t[-1]), "dt": run.dt, "diverged": run.diverged, "diverged_at": run.diverged_at,
+        "wall_time_s": run.wall_time,
+        "constraint_time_T": run.problem.gains.T,
+        "factions": run.problem.factions.tolist(),
+    }

@@ -1,0 +1,74 @@
+r"""wu2025's quadrotor attitude dynamics (1)–(2) and the leader, on any leading axes.
+
+Follower ``i``'s Euler angles ``L_1 = (φ, θ, ψ)`` and rates ``L_2`` obey (2):
+
+.. math:: \dot L_1 = L_2, \qquad \dot L_2 = F(L_2) + J + W(t),
+
+.. math:: F = \Bigl(\frac{\dotθ\dotψ(O_y − O_z) − Q_φ\dotφ}{O_x},\
+          \frac{\dotφ\dotψ(O_z − O_x) − Q_θ\dotθ}{O_y},\
+          \frac{\dotφ\dotθ(O_x − O_y) − Q_ψ\dotψ}{O_z}\Bigr),
+
+``J = sat(ϵ)`` the saturated input (3) per unit inertia (``J = H/O``) and ``W`` the disturbance
+(§4 gives it per unit inertia: ``W_φ = 0.3 cos(πt/9)``, …). The text prints the damping term of
+the second row as "``θ̇ Q θ i , y``": a lost fraction bar, read as ``Q_θ θ̇ / O_y`` like the
+other rows (docs/reconstruction/wu2025.md).
+
+The leader (Assumption 2) is a known trajectory ``y_0(t)`` with two known derivatives
+(:func:`leader_signals`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from sims.saturation import saturate
+from stability.errors import DimensionError
+from stability.wu2025_parameters import AttitudeModel, SinusoidSum
+
+__all__ = ["coupling", "attitude_acceleration", "leader_signals"]
+
+
+def coupling(model: AttitudeModel, rates: ArrayLike) -> np.ndarray:
+    """``F(L_2)`` of (2): gyroscopic coupling and damping per unit inertia, shape of ``rates`` (..., 3).
+
+    Examples
+    --------
+    >>> from stability.wu2025_parameters import WU2025_MODEL
+    >>> coupling(WU2025_MODEL, [1.0, 0.0, 0.0]).round(4).tolist()  # damping only: −Q φ̇ / O_x
+    [-7.3171, 0.0, 0.0]
+    """
+    rates = np.asarray(rates, dtype=float)
+    if rates.shape[-1:] != (3,):
+        raise DimensionError("rates", f"expected shape (..., 3) (φ̇, θ̇, ψ̇ last), got {rates.shape}")
+    ox, oy, oz = model.inertia
+    p, q, r = rates[..., 0], rates[..., 1], rates[..., 2]
+    damping = np.asarray(model.damping)
+    gyro = np.stack([q * r * (oy - oz) / ox, p * r * (oz - ox) / oy, p * q * (ox - oy) / oz], axis=-1)
+    return gyro - damping * rates / np.array(model.inertia)
+
+
+def attitude_acceleration(model: AttitudeModel, t: float, rates: ArrayLike, command: ArrayLike,
+                          saturation: float) -> np.ndarray:
+    """``L̈ = F(L_2) + sat(ϵ) + W(t)`` of (2)–(3), for rates and commands of shape (..., 3).
+
+    Examples
+    --------
+    >>> from stability.wu2025_parameters import WU2025_MODEL
+    >>> attitude_acceleration(WU2025_MODEL, 0.0, [0.0, 0.0, 0.0], [80.0, -1.0, 0.0], 50.0).round(3).tolist()
+    [50.3, -1.0, 0.3]
+    """
+    disturbance = np.array([float(w(t)) for w in model.disturbance])
+    return coupling(model, rates) + saturate(command, saturation) + disturbance
+
+
+def leader_signals(leader: tuple[SinusoidSum, SinusoidSum, SinusoidSum], t: ArrayLike) -> np.ndarray:
+    """``(y_0, ẏ_0, ÿ_0)`` at ``t``, shape (3, 3, ...): derivative order × axis.
+
+    Examples
+    --------
+    >>> from stability.wu2025_parameters import WU2025_LEADER
+    >>> leader_signals(WU2025_LEADER, 0.0).round(3).tolist()
+    [[0.0, 0.6, 0.4], [0.8, 0.0, 0.0], [0.0, -2.4, -0.9]]
+    """
+    return np.array([[f.derivative(t, k) for f in leader] for k in range(3)])
