@@ -31,8 +31,10 @@ import numpy as np
 from sims.metrics import iae, itae, settling_time
 from sims.wu2025_loop import AttitudeRun, SchemeRun
 from sims.wu2025_plant import leader_signals
+from stability.deferred_constraints import constraint_transform, inverse_constraint_transform
+from stability.wu2025_problem import AttitudeProblem
 
-__all__ = ["scheme_metrics", "attitude_metrics", "PAPER_TABLE1", "PAPER_TABLE2", "ERROR_THRESHOLDS"]
+__all__ = ["scheme_metrics", "attitude_metrics", "untf_consensus_offset", "PAPER_TABLE1", "PAPER_TABLE2", "ERROR_THRESHOLDS"]
 
 #: Thresholds [rad] of the original-coordinate convergence times.
 ERROR_THRESHOLDS = (0.1, 0.05)
@@ -49,6 +51,26 @@ PAPER_TABLE2 = {
     "etm": [[1502, 1487, 978], [1455, 1600, 1075], [1512, 1006, 1006], [1564, 1619, 1114]],
     "stm": [[604, 1036, 550], [900, 971, 690], [914, 1029, 954], [986, 1141, 919]],
 }
+
+
+def untf_consensus_offset(problem: AttitudeProblem, t: float) -> np.ndarray:
+    """``S⁻¹(τ_i S(y_0)) − τ_i y_0`` at ``t ≥ T*``, (N, 3): where ``β = 0`` puts the angles, minus the target.
+
+    ``β_iα1 = 0`` for every follower means ``S(L_i) = τ_i S(y_0)`` (``L + B`` nonsingular); the UNTF
+    is odd only for symmetric bounds, so the antagonistic faction (``τ_i = −1``) settles at
+    ``S⁻¹(−S(y_0)) ≠ −y_0`` when ``C̲ ≠ C̄``. Zero for the leader's faction.
+
+    Examples
+    --------
+    >>> from stability.wu2025_problem import WU2025_PROBLEM
+    >>> untf_consensus_offset(WU2025_PROBLEM, 20.0).round(4)[:2].tolist()
+    [[-0.0, 0.0, 0.0], [0.0174, -0.0096, -0.0]]
+    """
+    lower, upper = -problem.bounds.lower(t)[0], problem.bounds.upper(t)[0]
+    y0 = leader_signals(problem.leader, t)[0]
+    tau = problem.factions[:, None]
+    settled = inverse_constraint_transform(tau * constraint_transform(y0, lower, upper), lower, upper)
+    return settled - tau * y0
 
 
 def _integral(t: np.ndarray, values: np.ndarray) -> float:
@@ -104,6 +126,7 @@ def scheme_metrics(run: AttitudeRun, name: str) -> dict[str, Any]:
         "final_beta1": float(np.abs(scheme.beta1[-1]).max()),
         "final_bipartite_error": float(worst[-1]),
         "bipartite_error_final_per_follower": np.abs(error[-1]).max(axis=-1).tolist(),
+        "bipartite_error_final": error[-1].tolist(),
         "executions": counts.tolist(),
         "updates_total": int(counts.sum()),
         "dtr": (counts / n_ttm).tolist(),
@@ -150,4 +173,5 @@ def attitude_metrics(run: AttitudeRun) -> dict[str, Any]:
         "wall_time_s": run.wall_time,
         "constraint_time_T": run.problem.gains.T,
         "factions": run.problem.factions.tolist(),
+        "untf_consensus_offset_final": untf_consensus_offset(run.problem, float(run.t[-1])).tolist(),
     }
