@@ -6,7 +6,10 @@ it validated.  Scenarios (one module per design, e.g.
 looked up through the design registry; the closed loops they run (:mod:`sims.containment`,
 :mod:`sims.bipartite_switching`, :mod:`sims.xiong2025_loop`) and their metrics, figures and cases
 are modules of their own. :mod:`sims.it2_fuzzy` holds the interval type-2 fuzzy approximators, :mod:`sims.saturation`
-the input saturation and its smooth approximation.
+the input saturation and its smooth approximation. wu2025's quadrotor attitude loop:
+:mod:`sims.wu2025_plant`, :mod:`sims.wu2025_law`, :mod:`sims.wu2025_faetc` (the baseline),
+:mod:`sims.wu2025_triggering`, :mod:`sims.wu2025_loop`, :mod:`sims.wu2025_metrics`,
+:mod:`sims.wu2025_plots` and the scenario :mod:`sims.wu2025_certificate`.
 """
 
 from sims.bipartite_laws import BipartiteGains, ConventionalGains, RBFLayer, kang2025_leader_input, kang2025_rbf
@@ -37,6 +40,18 @@ __all__ = [
     "consensus_metrics",
     "simulate_consensus",
     "IT2FuzzySystem",
+    "AttitudeRun",
+    "FaetcGains",
+    "FaetcLaw",
+    "ProposedLaw",
+    "RelativeThreshold",
+    "SchemeRun",
+    "SelfTriggered",
+    "TimeTriggered",
+    "attitude_metrics",
+    "default_rules",
+    "simulate_attitude",
+    "untf_consensus_offset",
     "ContainmentRun",
     "ContainmentScenario",
     "containment_metrics",

@@ -33,7 +33,7 @@ Deferred state constraints (wu2025 §3.1)
     choice for Figure 1): :data:`WU2025_NETWORK`, :data:`WU2025_FACTIONS`, :func:`check_wu2025_graph`,
     :func:`wu2025_sigma_min`; the setting as data (:mod:`stability.wu2025_parameters`,
     :mod:`stability.wu2025_problem`): :class:`SinusoidSum`, :class:`AttitudeModel`,
-    :class:`StateBounds`, :class:`Wu2025Gains`, :class:`Wu2025Settling`, :func:`wu2025_settling_bound`,
+    :class:`StateBounds`, :class:`Wu2025Gains`, :class:`Wu2025Settling`, :func:`wu2025_settling_bound`, :func:`odd_fraction`,
     :class:`AttitudeProblem`, :data:`WU2025_PROBLEM` and §4's :data:`WU2025_MODEL`,
     :data:`WU2025_BOUNDS`, :data:`WU2025_LEADER`, :data:`WU2025_INITIAL_ANGLES`, :data:`WU2025_GAINS`
 Exceptions
@@ -110,6 +110,7 @@ from stability.wu2025_parameters import (
     StateBounds,
     Wu2025Gains,
     Wu2025Settling,
+    odd_fraction,
     wu2025_settling_bound,
 )
 from stability.wu2025_problem import WU2025_PROBLEM, AttitudeProblem
@@ -149,6 +150,7 @@ __all__ = [
     "Wu2025Gains",
     "Wu2025Settling",
     "wu2025_settling_bound",
+    "odd_fraction",
     "ShiftingFunction",
     "inverse_constraint_transform",
     "iota_limit",

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
@@ -31,7 +32,7 @@ from stability._checks import finite_number
 from stability.errors import DimensionError, SpecError
 from stability.settling import SettlingTime, practical_fixed_time_bound
 
-__all__ = ["SinusoidSum", "AttitudeModel", "StateBounds", "Wu2025Gains", "Wu2025Settling",
+__all__ = ["odd_fraction", "SinusoidSum", "AttitudeModel", "StateBounds", "Wu2025Gains", "Wu2025Settling",
            "wu2025_settling_bound", "WU2025_MODEL", "WU2025_BOUNDS", "WU2025_LEADER",
            "WU2025_INITIAL_ANGLES", "WU2025_GAINS"]
 
@@ -257,11 +258,19 @@ class StateBounds:
                 for name in ("angle_lower", "angle_upper", "rate_lower", "rate_upper")}
 
 
-def _odd_ratio(x: float) -> bool:
-    """``x = p/r`` with ``p``, ``r`` odd (to 1e-9): then ``β^x`` is real for ``β < 0`` (sign-preserving)."""
-    from fractions import Fraction
+def odd_fraction(x: float) -> Fraction | None:
+    """``p/r`` when ``x = p/r`` with ``p``, ``r`` odd (to 1e-9, ``r ≤ 10⁵``), else ``None``.
+
+    Then ``β^x`` is real and sign-preserving for ``β < 0`` (wu2025's powers ``β^{2c−1}``, ``β^{2c̄−1}``).
+
+    Examples
+    --------
+    >>> odd_fraction(2 * 997 / 1001 - 1), odd_fraction(0.5)
+    (Fraction(993, 1001), None)
+    """
     ratio = Fraction(x).limit_denominator(100_000)
-    return abs(float(ratio) - x) < 1e-9 and ratio.numerator % 2 == 1 and ratio.denominator % 2 == 1
+    odd = abs(float(ratio) - x) < 1e-9 and ratio.numerator % 2 == 1 and ratio.denominator % 2 == 1
+    return ratio if odd else None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -335,7 +344,7 @@ class Wu2025Gains:
             # the interval (g tanh(ϵ) + ḡ)/max{Ϝ, |ϵ̇|} of (36) must stay positive for ϵ < 0 as well
             raise SpecError("g_bar", f"expected g_bar > g = {self.g:g} (a positive interval in (36)), got {self.g_bar:g}")
         for name, value in (("2c - 1", 2 * self.c - 1), ("2c_bar - 1", 2 * self.c_bar - 1)):
-            if value <= 0.0 or not _odd_ratio(value):
+            if value <= 0.0 or odd_fraction(value) is None:
                 raise SpecError("c" if name.startswith("2c -") else "c_bar",
                                 f"expected {name} a positive ratio of odd integers (β^({name}) real and "
                                 f"sign-preserving, wu2025 (23), (40)), got {value!r}")

@@ -29,7 +29,7 @@ import numpy as np
 
 from stability.deferred_constraints import iota_limit
 from stability.wu2025_example import wu2025_sigma_min
-from stability.wu2025_parameters import wu2025_settling_bound
+from stability.wu2025_parameters import odd_fraction, wu2025_settling_bound
 from stability.wu2025_problem import AttitudeProblem
 
 __all__ = ["Condition", "DIGITS", "LEADER_GRID_STEP", "UNPROVED_REASONS", "BOUND_KEYS", "attitude_conditions",
@@ -109,11 +109,9 @@ def round_up(value: Fraction, digits: int = DIGITS) -> float:
 
 
 def _odd_ratio(x: float) -> str | None:
-    """``"p/r"`` when ``x = p/r`` with ``p``, ``r`` odd (to 1e-9), else ``None`` (then ``β^x`` is not real
-    and sign-preserving for ``β < 0``)."""
-    ratio = Fraction(x).limit_denominator(100_000)
-    odd = abs(float(ratio) - x) < 1e-9 and ratio.numerator % 2 == 1 and ratio.denominator % 2 == 1
-    return f"{ratio.numerator}/{ratio.denominator}" if odd else None
+    """``"p/r"`` (:func:`stability.wu2025_parameters.odd_fraction`) or ``None``."""
+    ratio = odd_fraction(x)
+    return None if ratio is None else f"{ratio.numerator}/{ratio.denominator}"
 
 
 def leader_margin(problem: AttitudeProblem, t_end: float) -> dict:

@@ -11,7 +11,7 @@ recomputes, with the design's own formulas (:mod:`lmi_design.designs._attitude_c
   ``t_max_lemma1_unproved``, the reasons), the execution interval and the guarantee in words;
 * that a certificate may be issued at all (every condition holds).
 
-Floats match to 1e-9 relative (:func:`lmi_design.designs._consensus_verify.matches`): the same
+Floats match to 1e-9 relative (:func:`lmi_design.designs._common.matches`): the same
 formulas re-evaluated.  Any edit to a number, a gain or the problem is refuted.
 """
 
@@ -29,7 +29,7 @@ from lmi_design.designs._attitude_conditions import (
 )
 from lmi_design.designs._attitude_report import CHECK_PREFIXES, verifiable_checks
 from lmi_design.designs._attitude_spec import AttitudeSelftriggeredSpec, gains_from_problem
-from lmi_design.designs._consensus_verify import matches
+from lmi_design.designs._common import matches
 from lmi_design.registry import Claim, Rebuilt
 
 __all__ = ["rebuild"]

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any, Callable, Mapping, TypeVar
 
 from stability.errors import SpecError
 
-__all__ = ["check_keys", "largest_accepted", "prefixed"]
+__all__ = ["check_keys", "largest_accepted", "prefixed", "matches", "is_number", "MATCH_TOLERANCE"]
 
 T = TypeVar("T")
 
@@ -67,3 +68,25 @@ def largest_accepted(
             else:
                 high = middle
     return low, best, high
+
+
+#: Relative tolerance of float recomputations of the same formulas (eigenvalues, Lyapunov solves).
+MATCH_TOLERANCE = 1e-9
+
+
+def is_number(value: Any) -> bool:
+    """A finite int or float (not a bool)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def matches(stored: Any, recomputed: Any) -> bool:
+    """Equal JSON values, floats up to 1e-9 relative (float recomputations of the same formulas)."""
+    if isinstance(recomputed, Mapping):
+        return isinstance(stored, Mapping) and set(stored) == set(recomputed) and all(
+            matches(stored[k], v) for k, v in recomputed.items())
+    if isinstance(recomputed, (list, tuple)):
+        return isinstance(stored, (list, tuple)) and len(stored) == len(recomputed) and all(
+            matches(s, r) for s, r in zip(stored, recomputed))
+    if isinstance(recomputed, float) and not isinstance(recomputed, bool):
+        return is_number(stored) and math.isclose(stored, recomputed, rel_tol=MATCH_TOLERANCE, abs_tol=1e-12)
+    return type(stored) is type(recomputed) and stored == recomputed

@@ -24,7 +24,6 @@ values and verdict, the stated bounds (on the safe side of their recomputed valu
 
 from __future__ import annotations
 
-import math
 from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
 from typing import Any, Mapping
 
@@ -38,6 +37,7 @@ from lmi_design.designs._consensus_spec import (
     gains_from_parameters,
     parameters_from_gains,
 )
+from lmi_design.designs._common import is_number, matches
 from lmi_design.registry import Claim, Rebuilt
 from stability.errors import SpecError
 from stability.network import Network
@@ -57,7 +57,6 @@ STATED: Mapping[str, str] = {"lambda_min": "down", "epsilon": "down", "T_o": "up
 #: Keys present in ``bounds`` as ``null``: Theorem 2's T_ob and what contains it (not proved).
 NOT_STATED = ("T_ob", "T_ic", "T")
 BOUND_KEYS = ("T_o", "T_ic_minus_T_ob", "epsilon", "lambda_min", "eta", "zeta") + NOT_STATED
-_TOL = 1e-9  # float recomputations of the same formulas (eigenvalues, Lyapunov solves)
 
 
 def _directed(value: float, up: bool) -> float:
@@ -124,23 +123,6 @@ def stated_bounds(network: Network, params: Xiong2025Parameters) -> tuple[dict, 
 # Verification
 # ---------------------------------------------------------------------------
 
-def _number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def matches(stored: Any, recomputed: Any) -> bool:
-    """Equal JSON values, floats up to 1e-9 relative (float recomputations of the same formulas)."""
-    if isinstance(recomputed, Mapping):
-        return isinstance(stored, Mapping) and set(stored) == set(recomputed) and all(
-            matches(stored[k], v) for k, v in recomputed.items())
-    if isinstance(recomputed, (list, tuple)):
-        return isinstance(stored, (list, tuple)) and len(stored) == len(recomputed) and all(
-            matches(s, r) for s, r in zip(stored, recomputed))
-    if isinstance(recomputed, float) and not isinstance(recomputed, bool):
-        return _number(stored) and math.isclose(stored, recomputed, rel_tol=_TOL, abs_tol=1e-12)
-    return type(stored) is type(recomputed) and stored == recomputed
-
-
 def _bound_claims(bounds: Mapping[str, Any], network: Network, params: Xiong2025Parameters) -> list[Claim]:
     claims = []
     try:
@@ -150,7 +132,7 @@ def _bound_claims(bounds: Mapping[str, Any], network: Network, params: Xiong2025
                       "the bounds of Theorems 1-3 exist for the stated gains")]
     for key, direction in STATED.items():
         value, raw = bounds.get(key), _raw(key, network, params)
-        safe = _number(value) and (value >= raw if direction == "up" else value <= raw)
+        safe = is_number(value) and (value >= raw if direction == "up" else value <= raw)
         holds = safe and abs(value - raw) <= _WINDOW * abs(raw)
         claims.append(Claim(f"bounds.{key}", value, raw, holds,
                             f"on the safe side ({direction}) of its float64 value and within {_WINDOW:g} of it "
