@@ -104,7 +104,7 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     run = simulate_problem(problem, t_end=horizon, dt=dt, progress=_printer(progress))
     metrics = attitude_metrics(run)
     metrics["design"] = DESIGN_NAME
-    metrics["settling"] = _settling_comparison(problem, metrics, certificate.bounds)
+    metrics["settling"] = _settling_comparison(problem, metrics, certificate.checks)
     paths: tuple[Path, ...] = ()
     if out_dir is not None:
         paths = write_run(out_dir, trajectory=run.trajectory, metrics=metrics, certificate_digest=certificate.digest)
@@ -112,10 +112,15 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     return AttitudeResult(run, metrics, paths)
 
 
-def _settling_comparison(problem: AttitudeProblem, metrics: dict, bounds: dict) -> dict[str, Any]:
-    """Measured convergence of the proposed scheme against Lemma 1's ``t_max`` (not a proved bound)."""
+def _settling_comparison(problem: AttitudeProblem, metrics: dict, checks: Any) -> dict[str, Any]:
+    """Measured convergence of the proposed scheme against Lemma 1's ``t_max`` (not a proved bound).
+
+    ``t_max`` is recomputed from the problem; the certificate's own record (check
+    ``lemma1.t_max_unproved``) is shown next to it.
+    """
     t_max = wu2025_settling_bound(problem.gains, problem.n_followers).t_max
-    stated = bounds.get("t_max_lemma1_unproved")
+    record = next((c.get("value", {}) for c in checks if c.get("name") == "lemma1.t_max_unproved"), {})
+    stated = record.get("t_max_lemma1_unproved") if isinstance(record, dict) else None
     measured = metrics["schemes"]["stm"]["beta1_convergence_time_0.1"]
     return {"t_max_lemma1_unproved": t_max, "certificate_t_max_lemma1_unproved": stated,
             "measured_beta1_time_0.1_stm": measured,

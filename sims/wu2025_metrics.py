@@ -11,7 +11,8 @@ Per scheme (:func:`scheme_metrics`):
   0.1 and 0.05 rad;
 * executions per channel, ``updates_total``, the data transmission rate ``DTR = J_iα/N_TTM``
   (§4: ``N_TTM`` = the time-triggered count, ``t_end/dt + 1``), the shortest realised and (self-
-  triggered) computed inter-execution times;
+  triggered) computed inter-execution times, and the share of computed intervals shorter than the
+  grid step (served one step later: the count is then limited by the grid);
 * the largest constraint violation after ``T`` (``max_constraint_violation_after_T``, the largest
   ``max(L − u, ℓ − L)`` over every angle and rate and ``t ≥ T``: ``≤ 0`` means every state is
   inside), and the largest violation at ``t = 0`` (the deferral's starting point);
@@ -133,6 +134,7 @@ def scheme_metrics(run: AttitudeRun, name: str) -> dict[str, Any]:
         "time_triggered_count": n_ttm,
         "min_inter_execution_time": min(realised) if realised else None,
         "min_computed_interval": computed,
+        "computed_intervals_below_dt_share": None if scheme.computed_intervals is None else _below(scheme, run.dt),
         "max_constraint_violation_after_T": float(violation[after].max()) if after.any() else None,
         "max_constraint_violation_at_start": float(violation[0].max()),
         "largest_gap_before_execution": float(scheme.largest_gap.max()),
@@ -147,6 +149,12 @@ def scheme_metrics(run: AttitudeRun, name: str) -> dict[str, Any]:
         beta_worst = np.abs(scheme.beta1).max(axis=(1, 2))
         out[f"beta1_convergence_time_{threshold:g}"] = _finite(settling_time(t, beta_worst, threshold=threshold))
     return out
+
+
+def _below(scheme: SchemeRun, dt: float) -> float:
+    """Share of the computed (36) intervals shorter than the grid step (realised as ``dt``)."""
+    values = np.concatenate([v for row in scheme.computed_intervals for v in row])
+    return float(np.mean(values < dt - 1e-12)) if values.size else 0.0
 
 
 def _share(scheme: SchemeRun, bound: float, *, t_from: float) -> float | None:

@@ -36,6 +36,7 @@ def test_metrics_json_has_every_scheme_and_the_issue_keys(short_certificate, tmp
     assert written["schemes"]["ttm"]["updates_total"] == 12 * 301
     assert written["certificate_digest"] == short_certificate.digest
     assert written["settling"]["t_max_lemma1_unproved"] == pytest.approx(27078.3, abs=0.1)
+    assert written["settling"]["certificate_t_max_lemma1_unproved"] == written["settling"]["t_max_lemma1_unproved"]
     assert sum(p.suffix == ".png" for p in result.paths) == 13
     assert "Table 2 stm" in summary(result.metrics)
 
