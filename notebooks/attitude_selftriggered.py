@@ -25,7 +25,6 @@
 # docs/reconstruction/wu2025_faetc.md.
 
 # %%
-import math
 import tempfile
 import time
 import tomllib
@@ -290,7 +289,7 @@ paper_dtr = {name: np.ravel(PAPER_TABLE2[name]) / 20001 for name in ("etm", "stm
 ours_dtr = {name: np.ravel(schemes[name]["dtr"]) for name in ("etm", "stm")}
 ours_after = {name: np.array([np.sum(e >= gains.T - 1e-9) for row in run.schemes[name].executions for e in row]) / after
               for name in ("etm", "stm")}
-print(f"\nDTR per channel [%]")
+print("\nDTR per channel [%]")
 print(f"{'':<22}" + "".join(f"{x:>6}" for x in labels))
 for name in ("stm", "etm"):
     for label, values in ((f"{name} paper (20 s)", paper_dtr[name]), (f"{name} ours (6 s)", ours_dtr[name]),
