@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
@@ -27,7 +28,7 @@ from sims.engine import Trajectory
 from stability.files import atomic_write
 from stability.errors import SpecError
 
-__all__ = ["atomic_write", "json_ready", "write_run", "TRAJECTORY_FILE", "METRICS_FILE"]
+__all__ = ["atomic_write", "json_ready", "write_run", "stderr_progress", "TRAJECTORY_FILE", "METRICS_FILE"]
 
 TRAJECTORY_FILE = "trajectories.npz"
 METRICS_FILE = "metrics.json"
@@ -141,3 +142,17 @@ def write_run(
     ]
     paths.extend(atomic_write(folder / name, writer) for name, writer in figures.items())
     return tuple(paths)
+
+
+def stderr_progress(enabled: bool) -> Callable[[str], None] | None:
+    """A progress callback printing ``  … message`` on stderr when ``enabled``, else ``None``.
+
+    Examples
+    --------
+    >>> stderr_progress(False) is None
+    True
+    """
+    if not enabled:
+        return None
+    return lambda message: print(f"  … {message}", file=sys.stderr, flush=True)
+

@@ -18,12 +18,11 @@ measured convergence time against Lemma 1's (unproved) ``t_max``. Figures after 
 from __future__ import annotations
 
 import os
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
-from sims.record import write_run
+from sims.record import stderr_progress, write_run
 from sims.wu2025_loop import AttitudeRun, simulate_attitude
 from sims.wu2025_metrics import PAPER_TABLE1, PAPER_TABLE2, attitude_metrics
 from stability.errors import SpecError
@@ -47,12 +46,6 @@ class AttitudeResult:
     run: AttitudeRun
     metrics: dict
     paths: tuple[Path, ...]
-
-
-def _printer(progress: bool) -> Callable[[str], None] | None:
-    if not progress:
-        return None
-    return lambda message: print(f"  … {message}", file=sys.stderr, flush=True)
 
 
 def simulate_problem(problem: AttitudeProblem, *, t_end: float = DEFAULT_T_END, dt: float = DEFAULT_DT,
@@ -101,7 +94,7 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     table = certificate.problem.get("simulation", {})
     horizon = float(t_end if t_end is not None else table.get("t_end", DEFAULT_T_END))
     dt = float(table.get("dt", DEFAULT_DT))
-    run = simulate_problem(problem, t_end=horizon, dt=dt, progress=_printer(progress))
+    run = simulate_problem(problem, t_end=horizon, dt=dt, progress=stderr_progress(progress))
     metrics = attitude_metrics(run)
     metrics["design"] = DESIGN_NAME
     metrics["settling"] = _settling_comparison(problem, metrics, certificate.checks)

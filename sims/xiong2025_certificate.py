@@ -19,12 +19,11 @@ with Theorem 1's ``γ_3 ≈ 1.6e3`` RK4 is unstable above about ``7e-5``), the f
 from __future__ import annotations
 
 import os
-import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
-from sims.record import write_run
+from sims.record import stderr_progress, write_run
 import numpy as np
 
 from sims.xiong2025_loop import COMPENSATIONS, ConsensusRun, ConsensusSetting, simulate_consensus
@@ -87,12 +86,6 @@ def setting_from_certificate(certificate: Any) -> ConsensusSetting:
     return setting_from_spec(ConsensusAsdeSpec.from_dict(certificate.problem), parameters_from_gains(certificate.gains))
 
 
-def _printer(progress: bool) -> Callable[[str], None] | None:
-    if not progress:
-        return None
-    return lambda message: print(f"  … {message}", file=sys.stderr, flush=True)
-
-
 def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None = None, t_end: float | None = None,
                          progress: bool = False) -> ConsensusResult:
     """Simulate a ``consensus-asde`` certificate with the four controllers; write metrics and figures.
@@ -120,7 +113,7 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     dt = float(table.get("dt", DEFAULT_DT))
     dt_observer = float(table.get("dt_observer", DEFAULT_DT_OBSERVER))
     run = simulate_consensus(setting, COMPENSATIONS, dt=dt, dt_observer=dt_observer, t_end=horizon,
-                             record_dt=_RECORD_STEP, progress=_printer(progress))
+                             record_dt=_RECORD_STEP, progress=stderr_progress(progress))
     measured = consensus_metrics(run, threshold=TRACKING_THRESHOLD)
     bound = certificate.bounds.get("T_o")
     metrics: dict[str, Any] = {
