@@ -228,3 +228,15 @@ def test_the_literal_reading_of_39_fails_the_inequality() -> None:
     # what (41) needs from the G term: β₂γ̄ħ(ϵ* + gap) ≤ 0.2785 h₂ (the gap's worst case cancelled)
     assert beta2 * scale * (literal + gap) > 0.2785 * g.h2
     assert beta2 * scale * (ours + gap) <= 0.2785 * g.h2
+
+
+def test_issue_claims_on_a_4_second_run() -> None:
+    """Past T = 3 s every state is inside its bounds, β has shrunk, and stm uses a small share of ttm's updates."""
+    rules = default_rules(PROBLEM)
+    run = simulate_attitude(PROBLEM, rules={"stm": rules["stm"], "ttm": rules["ttm"]}, t_end=4.0, record_every=10)
+    stm, ttm = scheme_metrics(run, "stm"), scheme_metrics(run, "ttm")
+    assert stm["max_constraint_violation_after_T"] < 0.0 and stm["max_constraint_violation_at_start"] > 0.0
+    assert stm["updates_total"] < 0.1 * ttm["updates_total"]
+    start = np.abs(run.schemes["stm"].beta1[0]).max()
+    assert stm["final_beta1"] < 0.05 * start
+    assert stm["min_inter_execution_time"] >= run.dt - 1e-12
