@@ -36,6 +36,9 @@ Deferred state constraints (wu2025 §3.1)
     :class:`StateBounds`, :class:`Wu2025Gains`, :class:`Wu2025Settling`, :func:`wu2025_settling_bound`, :func:`odd_fraction`,
     :class:`AttitudeProblem`, :data:`WU2025_PROBLEM` and §4's :data:`WU2025_MODEL`,
     :data:`WU2025_BOUNDS`, :data:`WU2025_LEADER`, :data:`WU2025_INITIAL_ANGLES`, :data:`WU2025_GAINS`
+li2025's heterogeneous UAV–UGV problem as data (:mod:`stability.li2025_problem`)
+    :class:`LiProblem`, :class:`LeaderMotion`, :class:`UavGains`, :class:`UgvGains`,
+    :data:`LI2025_PROBLEM`, :data:`LI2025_STRAIGHT_LINE`; sums of sinusoids: :mod:`stability.sinusoids`
 Exceptions
     see :mod:`stability.errors`
 """
@@ -114,6 +117,7 @@ from stability.wu2025_parameters import (
     wu2025_settling_bound,
 )
 from stability.wu2025_problem import WU2025_PROBLEM, AttitudeProblem
+from stability.li2025_problem import LI2025_PROBLEM, LI2025_STRAIGHT_LINE, LeaderMotion, LiProblem, UavGains, UgvGains
 from stability.xiong2025_conditions import (
     Xiong2025Bounds,
     check_xiong2025_conditions,
@@ -150,6 +154,12 @@ __all__ = [
     "Wu2025Gains",
     "Wu2025Settling",
     "wu2025_settling_bound",
+    "LI2025_PROBLEM",
+    "LI2025_STRAIGHT_LINE",
+    "LeaderMotion",
+    "LiProblem",
+    "UavGains",
+    "UgvGains",
     "odd_fraction",
     "ShiftingFunction",
     "inverse_constraint_transform",

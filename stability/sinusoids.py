@@ -1,0 +1,106 @@
+"""Sums of sinusoids: moving bounds, disturbances and reference trajectories with exact derivatives.
+
+``f(t) = constant + Σ_k a_k · {sin, cos}(ω_k t)``, with guaranteed extremes ``constant ± Σ|a_k|``
+(so a validation that uses them cannot miss a crossing). wu2025's bounds, disturbances and leader
+and li2025's disturbances are of this form.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from stability._checks import finite_number
+from stability.errors import SpecError
+
+__all__ = ["SinusoidSum"]
+
+_KINDS = ("sin", "cos")
+
+
+@dataclass(frozen=True)
+class SinusoidSum:
+    """``f(t) = constant + Σ_k a_k · {sin, cos}(ω_k t)``, with exact derivatives.
+
+    Parameters
+    ----------
+    constant : float
+    terms : tuple of (amplitude, kind, frequency)
+        ``kind`` is ``"sin"`` or ``"cos"``; ``frequency`` ``ω`` in rad/s.
+
+    Examples
+    --------
+    wu2025 §4's lower bound of ``φ``, ``ℓ = −(1.7 − 0.3 cos(πt/3))``:
+
+    >>> lower = SinusoidSum(-1.7, ((0.3, "cos", math.pi / 3),))
+    >>> round(float(lower(0.0)), 6), round(float(lower.derivative(1.5)), 6), lower.maximum()
+    (-1.4, -0.314159, -1.4)
+    >>> SinusoidSum.from_dict({"constant": 0.0, "terms": [[0.4, "tan", 2.0]]})
+    Traceback (most recent call last):
+    ...
+    stability.errors.SpecError: terms[0].kind: expected 'sin' or 'cos', got 'tan'
+    """
+
+    constant: float
+    terms: tuple[tuple[float, str, float], ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "constant", finite_number(self.constant, "constant"))
+        if isinstance(self.terms, (str, bytes)) or not isinstance(self.terms, (tuple, list)):
+            raise SpecError("terms", f"expected a list of [amplitude, kind, frequency], got {self.terms!r}")
+        terms = []
+        for k, term in enumerate(self.terms):
+            if isinstance(term, (str, bytes)) or not isinstance(term, (tuple, list)) or len(term) != 3:
+                raise SpecError(f"terms[{k}]", f"expected [amplitude, kind, frequency], got {term!r}")
+            amplitude, kind, frequency = term
+            if kind not in _KINDS:
+                raise SpecError(f"terms[{k}].kind", f"expected 'sin' or 'cos', got {kind!r}")
+            terms.append((finite_number(amplitude, f"terms[{k}].amplitude"), kind,
+                          finite_number(frequency, f"terms[{k}].frequency")))
+        object.__setattr__(self, "terms", tuple(terms))
+
+    def __call__(self, t: ArrayLike) -> np.ndarray:
+        """``f(t)``, elementwise."""
+        return self.derivative(t, 0)
+
+    def derivative(self, t: ArrayLike, k: int = 1) -> np.ndarray:
+        """``f^{(k)}(t)``, elementwise (``k ≥ 0``)."""
+        t = np.asarray(t, dtype=float)
+        value = np.full(t.shape, self.constant if k == 0 else 0.0)
+        for amplitude, kind, frequency in self.terms:
+            # d^k sin(ωt) = ω^k sin(ωt + kπ/2); cos likewise
+            phase = frequency * t + k * math.pi / 2
+            value = value + amplitude * frequency ** k * (np.sin(phase) if kind == "sin" else np.cos(phase))
+        return value
+
+    def minimum(self) -> float:
+        """A guaranteed lower bound of ``f`` over all ``t``: ``constant − Σ|a_k|`` (exact for one term)."""
+        return self.constant - self._swing()
+
+    def maximum(self) -> float:
+        """A guaranteed upper bound of ``f`` over all ``t``: ``constant + Σ|a_k|``."""
+        return self.constant + self._swing()
+
+    def _swing(self) -> float:
+        return float(sum(abs(a) for a, _, _ in self.terms))
+
+    @classmethod
+    def from_dict(cls, data: Any) -> SinusoidSum:
+        """From ``{"constant": c, "terms": [[a, "sin"|"cos", ω], ...]}`` or a plain number."""
+        if isinstance(data, (int, float)) and not isinstance(data, bool):
+            return cls(float(data))
+        if not isinstance(data, dict):
+            raise SpecError("constant", f"expected a number or {{constant, terms}}, got {data!r}")
+        unknown = set(data) - {"constant", "terms"}
+        if unknown:
+            raise SpecError(sorted(unknown)[0], "unknown key (expected 'constant' and 'terms')")
+        return cls(data.get("constant", 0.0), tuple(tuple(t) if isinstance(t, list) else t
+                                                    for t in data.get("terms", ())))
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (inverse of :meth:`from_dict`)."""
+        return {"constant": self.constant, "terms": [list(t) for t in self.terms]}
