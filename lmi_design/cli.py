@@ -156,6 +156,14 @@ def _run_attitude_selftriggered(args: argparse.Namespace) -> int:
     return _report_outcome(args, module.run(spec))
 
 
+def _run_formation_uav_ugv(args: argparse.Namespace) -> int:
+    module = importlib.import_module("lmi_design.designs.formation_uav_ugv")
+    if args.solver is not None:
+        raise _BadInput("--solver: formation-uav-ugv solves nothing (closed-form conditions)")
+    spec = module.FormationUavUgvSpec.from_dict(_load_config(args.command, args.config, args.example))
+    return _report_outcome(args, module.run(spec))
+
+
 def _run_design(args: argparse.Namespace) -> int:
     entry = get_design(args.command)
     if args.command == "bipartite-switching":
@@ -164,6 +172,8 @@ def _run_design(args: argparse.Namespace) -> int:
         return _run_consensus_asde(args)
     if args.command == "attitude-selftriggered":
         return _run_attitude_selftriggered(args)
+    if args.command == "formation-uav-ugv":
+        return _run_formation_uav_ugv(args)
     spec = entry.spec_type.from_dict(_load_config(args.command, args.config, getattr(args, "example", None)))
     if args.command == "delay-stability" and (args.max_delay or args.compare):
         return _run_max_delay(args, spec)

@@ -25,6 +25,7 @@ _MODULES = {
     "bipartite-switching": "lmi_design.designs.bipartite_switching",
     "consensus-asde": "lmi_design.designs.consensus_asde",
     "attitude-selftriggered": "lmi_design.designs.attitude_selftriggered",
+    "formation-uav-ugv": "lmi_design.designs.formation_uav_ugv",
 }
 
 

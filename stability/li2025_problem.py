@@ -33,6 +33,7 @@ from stability.network import Network
 from stability.sinusoids import SinusoidSum
 
 __all__ = ["LeaderMotion", "UavGains", "UgvGains", "LiProblem", "LI2025_PROBLEM", "LI2025_STRAIGHT_LINE",
+           "LI2025_TABLE1_ORDER",
            "N_UAV", "N_UGV"]
 
 #: §5.1: six UAVs and three UGVs.
@@ -167,8 +168,9 @@ class UgvGains(_Table):
 
     ``mu1 = m1/n1 > 1`` and ``mu2 = m2/n2 ∈ (0, 1)`` (the text asks for odd integers with
     ``m > n``; Table 3's ``n1 = 14`` is even and ``m2 = 1.5 < n2 = 3.8``: we use the ratios);
-    ``r0``, ``delta`` of ``h`` (41) (``delta`` ours); ``g2`` is Table 3's ``K2``; ``tau`` is
-    ``k3``; ``mu_g``, ``saturation`` and the attack amplitude are ours or §5's.
+    ``r0``, ``delta`` of ``h`` (41) (``delta`` ours); ``tau`` is ``k3``; ``mu_g``, ``saturation`` and
+    ``g2`` are ours (Table 3's ``K2 = 6`` cannot be ``g2``: with it the manifold ``s = 0`` is out of
+    reach from Table 1's start, ``|g sig^{μ1}(e1) + g2 h(e1)| = 23 > K1``; ``g2 = 1`` gives 5.6).
 
     Raises
     ------
@@ -188,7 +190,7 @@ class UgvGains(_Table):
 
     K1: float = 8.0
     g0: float = 0.01
-    g2: float = 6.0
+    g2: float = 1.0
     m1: float = 21.0
     n1: float = 14.0
     m2: float = 1.5
@@ -211,14 +213,15 @@ class UgvGains(_Table):
 
     def __post_init__(self) -> None:
         for f in fields(self):
+            if f.name == "q2":
+                continue
             low_open = f.name not in ("attack_amplitude",)
             object.__setattr__(self, f.name, finite_number(getattr(self, f.name), f.name, low=0.0, low_open=low_open))
+        object.__setattr__(self, "q2", finite_number(self.q2, "q2", low=0.0, high=1.0))
         if self.R_in >= self.R_out:
             raise SpecError("R_in", f"expected R_in < R_out = {self.R_out:g}, got {self.R_in:g}")
         if self.p2 <= 1.0:
             raise SpecError("p2", f"expected p2 > 1 (li2025 (49)), got {self.p2:g}")
-        if not 0.0 < self.q2 < 1.0:
-            raise SpecError("q2", f"expected 0 < q2 < 1 (li2025 (49)), got {self.q2:g}")
         if self.mu1 <= 1.0:
             raise SpecError("m1", f"expected mu1 = m1/n1 > 1 (li2025 (38)), got {self.m1:g}/{self.n1:g} = {self.mu1:g}")
         if not 0.0 < self.mu2 < 1.0:
@@ -356,10 +359,9 @@ class LiProblem:
         self._check_distances()
 
     def _check_graph(self, a: np.ndarray, b: np.ndarray) -> None:
-        network = self.network
-        network.check_leader_reachability()
         if not _connected(a):
             raise GraphError("the follower graph is not connected (li2025 Assumption 2)")
+        self.network.check_leader_reachability()
         ugv = slice(N_UAV, N_UAV + N_UGV)
         if not _connected(a[ugv, ugv]):
             raise GraphError("the UGV block of the graph is not connected: the UGVs' errors (37) use it")
@@ -481,7 +483,10 @@ for _name, _value in {
     "uav_positions": ((1.0, 3.0, 0.0), (-1.0, 3.0, 0.0), (2.0, 0.0, 0.0), (1.0, -3.0, 0.0), (-1.0, -3.0, 0.0),
                       (-2.0, 0.0, 0.0)),
     "uav_headings": (0.0,) * N_UAV,
-    "ugv_positions": ((0.0, 1.0), (0.0, 9.0), (4.0, 1.0)), "ugv_velocities": ((0.0, 0.0),) * N_UGV,
+    # Table 1's UGV rows (0, 1), (0, 9), (4, 1); (0, 9) and (4, 1) are exactly the slots x0 + Δ3 and
+    # x0 + Δ2, so the rows are read in slot order (docs/reconstruction/li2025.md; the printed order,
+    # a head-on swap, is the example "table1-order")
+    "ugv_positions": ((0.0, 1.0), (4.0, 1.0), (0.0, 9.0)), "ugv_velocities": ((0.0, 0.0),) * N_UGV,
 }.items():
     object.__setattr__(_DEFAULTS, _name, _value)
 
@@ -490,3 +495,5 @@ LI2025_PROBLEM = LiProblem(**{f.name: getattr(_DEFAULTS, f.name) for f in fields
 _DEFAULTS = LI2025_PROBLEM
 #: Comparative experiment 2: the leader on a straight line (``w0 = 0``).
 LI2025_STRAIGHT_LINE = LiProblem.from_dict({"leader": {"turn_rate": 0.0}})
+#: Table 1's UGV rows in their printed order: UGVs 2 and 3 must swap places head-on.
+LI2025_TABLE1_ORDER = LiProblem.from_dict({"initial": {"ugv_positions": [[0.0, 1.0], [0.0, 9.0], [4.0, 1.0]]}})

@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike
 from stability._checks import finite_number
 from stability.errors import SpecError
 
-__all__ = ["SinusoidSum"]
+__all__ = ["SinusoidSum", "SinusoidBank"]
 
 _KINDS = ("sin", "cos")
 
@@ -104,3 +104,38 @@ class SinusoidSum:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (inverse of :meth:`from_dict`)."""
         return {"constant": self.constant, "terms": [list(t) for t in self.terms]}
+
+
+class SinusoidBank:
+    """Many :class:`SinusoidSum` evaluated in one vectorised call (a simulation's disturbances, per step).
+
+    Parameters
+    ----------
+    sums : nested sequence of SinusoidSum
+        Any shape (e.g. N × 2); :meth:`__call__` returns an array of that shape.
+
+    Examples
+    --------
+    >>> bank = SinusoidBank([[SinusoidSum(1.0), SinusoidSum(0.0, ((2.0, "sin", 1.0),))]])
+    >>> bank(math.pi / 2).tolist(), bank.shape
+    ([[1.0, 2.0]], (1, 2))
+    """
+
+    def __init__(self, sums: Any) -> None:
+        flat = np.asarray(sums, dtype=object)
+        self.shape = flat.shape
+        items = list(flat.ravel())
+        if not all(isinstance(f, SinusoidSum) for f in items):
+            raise SpecError("sums", "expected SinusoidSum entries")
+        self._constant = np.array([f.constant for f in items])
+        self._owner = np.array([k for k, f in enumerate(items) for _ in f.terms], dtype=int)
+        self._amplitude = np.array([a for f in items for a, _, _ in f.terms])
+        self._frequency = np.array([w for f in items for _, _, w in f.terms])
+        self._phase = np.array([0.0 if kind == "sin" else math.pi / 2 for f in items for _, kind, _ in f.terms])
+
+    def __call__(self, t: float) -> np.ndarray:
+        """Every ``f(t)``, in the shape of ``sums``."""
+        value = self._constant.copy()
+        if self._owner.size:
+            np.add.at(value, self._owner, self._amplitude * np.sin(self._frequency * t + self._phase))
+        return value.reshape(self.shape)

@@ -1,0 +1,195 @@
+"""What the ``formation-uav-ugv`` design reports: the certificate's records and the CLI's outcome.
+
+The certificate's ``checks`` (those :func:`lmi_design.designs._formation_verify.rebuild` recomputes
+are :func:`verifiable_checks`) and ``assumptions``, and the CLI's :class:`Outcome` (``--json``
+payload and text report).  Nothing here computes a number or decides whether a certificate is
+issued (:mod:`lmi_design.designs._formation_conditions`, :mod:`lmi_design.designs.formation_uav_ugv`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
+
+from lmi_design.certificate import Certificate
+from lmi_design.designs._formation_conditions import UNPROVED_REASONS, Condition
+
+if TYPE_CHECKING:
+    from lmi_design.designs.formation_uav_ugv import FormationAnalysis
+
+__all__ = ["CHECK_PREFIXES", "Outcome", "verifiable_checks", "certificate_checks", "certificate_assumptions",
+           "guarantee"]
+
+#: Prefixes of the check names :func:`verifiable_checks` writes (verification flags unknown ones).
+CHECK_PREFIXES = ("li2025.", "estimator.", "uav.", "theorem3.", "collision.", "formation.")
+
+
+def _shown(value: Any) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def guarantee(bounds: Mapping[str, Any], theorem3: Mapping[str, Any]) -> str:
+    """The guarantee in words: what the stated numbers say and what is not stated."""
+    return ("Every hypothesis li2025 states that is listed in checks holds for this problem. The fixed-time "
+            "estimator makes every follower's estimate of the leader's x, y and heading exact by "
+            f"estimator_time_x, _y, _theta = {bounds['estimator_time_x']:.6g}, {bounds['estimator_time_y']:.6g}, "
+            f"{bounds['estimator_time_theta']:.6g} s, so by T_s = estimator_time = {bounds['estimator_time']:.6g} s "
+            "(pi m/(2 sqrt(C D)), rounded up), whatever the initial estimates. Nothing else is stated: the UAVs' "
+            "tracking is asymptotic (Theorem 2, LaSalle), Theorem 3's time for the UGVs' formation "
+            f"({theorem3['t_max_unproved']:.6g} s with our alpha, beta, varpi; the printed formula gives "
+            f"{theorem3['t_printed_formula']:.6g} s) is not a proved bound (reasons (a)-(e) in assumptions), and "
+            "no distance between UGVs is guaranteed (the RPF needs the same unproved boundedness), so "
+            "uav_tracking_time, ugv_formation_time and min_distance_guarantee are null.")
+
+
+def _condition_check(c: Condition) -> dict:
+    return {"name": f"li2025.{c.name}", "verdict": "PASS" if c.holds else "FAIL", "value": c.record(),
+            "meaning": f"{c.source}: {c.expression} (required)"}
+
+
+def verifiable_checks(conditions: Sequence[Condition], estimator: Mapping[str, Any], uav: Mapping[str, Any],
+                      theorem3: Mapping[str, Any], collision: Mapping[str, Any], bounds: Mapping[str, Any]) -> list:
+    """The ``checks`` verification recomputes: every condition (``li2025.assumption2_graph`` …), the
+    estimator's times (``estimator.settling_times``), the UAVs' (``uav.tracking_time``), Theorem 3's
+    unproved time (``theorem3.t_max_unproved``), the distance (``collision.min_distance``) and the
+    guarantee in words (``formation.guarantee``)."""
+    out = [_condition_check(c) for c in conditions]
+    out += [
+        {"name": "estimator.settling_times", "verdict": "INFO", "value": dict(estimator),
+         "meaning": "li2025 (20), (22), (23): T = pi m/(2 sqrt(C D)) per coordinate, proved (Lemma 1 on the exact "
+                    "error dynamics); stated rounded up as bounds.estimator_time_x, _y, _theta and T_s as "
+                    "bounds.estimator_time"},
+        {"name": "uav.tracking_time", "verdict": "INFO", "value": dict(uav),
+         "meaning": "Theorem 2 gives no time (asymptotic, LaSalle): bounds.uav_tracking_time is null"},
+        {"name": "theorem3.t_max_unproved", "verdict": "INFO", "value": dict(theorem3),
+         "meaning": "Theorem 3's alpha, beta of (63) and Lemma 3's time with the exponents (p2+1)/2, (q2+1)/2, "
+                    "next to the printed formula's: NOT a bound (proved: false; reasons (a)-(e)); "
+                    "bounds.ugv_formation_time is null"},
+        {"name": "collision.min_distance", "verdict": "INFO", "value": dict(collision),
+         "meaning": "R_in and the distances the simulation's min_ugv_distance is compared with; no distance is "
+                    "guaranteed: bounds.min_distance_guarantee is null"},
+        {"name": "formation.guarantee", "verdict": "INFO", "value": guarantee(bounds, theorem3),
+         "meaning": "what the conditions and the stated bounds give, under the assumptions"},
+    ]
+    return out
+
+
+def certificate_checks(analysis: FormationAnalysis) -> list:
+    """The certificate's ``checks``: :func:`verifiable_checks` of the analysis."""
+    a = analysis
+    return verifiable_checks(a.conditions, a.estimator, a.uav, a.theorem3, a.collision, a.bounds)
+
+
+def certificate_assumptions(analysis: FormationAnalysis) -> list:
+    """The certificate's ``assumptions``: what the statement takes for granted, and what it does not claim."""
+    spec = analysis.spec
+    problem, uav, ugv = spec.problem, spec.problem.uav, spec.problem.ugv
+    exponents = next(c for c in analysis.conditions if c.name == "exponents").values
+    return [
+        {"name": "estimator solved jointly",
+         "statement": "the estimator (14)-(16) is implicit in the neighbours' rates: T_s holds for the update "
+                      "H x_hat' = b x0' - C sig^(1-1/m)(e) - D sig^(1+1/m)(e) solved as one linear system with "
+                      "H = L + B nonsingular (check li2025.assumption2_graph); the pinned followers use x0'",
+         "value": {"lambda_min_H": next(c for c in analysis.conditions
+                                        if c.name == "assumption2_graph").values["lambda_min_H"]}},
+        {"name": "uav tracking not proved", "statement": analysis.uav["reason"]},
+        {"name": "ugv formation time not proved",
+         "statement": "Theorem 3's time is computed (check theorem3.t_max_unproved) but not stated: "
+                      + "; ".join(UNPROVED_REASONS),
+         "value": list(UNPROVED_REASONS)},
+        {"name": "collision avoidance not proved",
+         "statement": analysis.collision["reason"] + "; the simulation measures the smallest distance",
+         "value": {"R_in": ugv.R_in}},
+        {"name": "odd-integer exponents",
+         "statement": "the text asks for mu1 = m1/n1 and mu2 = m2/n2 with odd integers m > n; Table 3's n1 = 14 is "
+                      "even and m2 = 1.5 < n2 = 3.8: the ratios are used with sig (|e|^mu sign e), which needs no "
+                      "odd integers",
+         "value": {"mu1": exponents["mu1 as m1/n1"], "mu2": exponents["mu2 as m2/n2"]}},
+        {"name": "our constants",
+         "statement": "not printed in li2025, ours: the estimator's m, mu4, delta of h (41), mu_g, the saturation "
+                      "level, the attack's q_i = 1, the UAVs' offsets (a hexagon of radius 4) and pitch profile, "
+                      "Lemma 3's varpi; Table 3's K2 is read as g2 and k3 as tau",
+         "value": {"m": uav.m, "mu4": uav.mu4, "delta": ugv.delta, "mu_g": ugv.mu_g, "saturation": ugv.saturation,
+                   "varpi": spec.simulation.varpi}},
+        {"name": "graph and leader",
+         "statement": ("Figure 3 is not in the text: the graph is ours (a UAV ring, a UGV triangle, UAV 1 - UGV 7, "
+                       "b_1 = b_7 = 1); " if spec.is_paper_problem or spec.is_straight_line else
+                       "the graph of problem.graph; ")
+                      + "the leader is a unicycle with constant speed v0 and turn rate w0 (ours; a circle, or a line "
+                        "for w0 = 0 as in comparative experiment 2)",
+         "value": {"speed": problem.leader.speed, "turn_rate": problem.leader.turn_rate}},
+        {"name": "readings",
+         "statement": "the garbled text read as in docs/reconstruction/li2025.md: the estimator's powers 1 -/+ 1/m "
+                      "and its bound pi m/(2 sqrt(C D)), the UAV law's signs from V2, the UGV offsets' and Table "
+                      "1's lost minus signs, h (41), the adaptive laws' signs"},
+        {"name": "float64 closed forms",
+         "statement": "no matrix conditions and no solver: the conditions, alpha, beta and the times are float64 "
+                      "evaluations; the stated estimator times are rounded up to 6 significant digits after a "
+                      "1e-12 relative margin"},
+    ]
+
+
+# ---------------------------------------------------------------------------
+# The CLI's outcome
+# ---------------------------------------------------------------------------
+
+def _values(c: Condition) -> str:
+    return ", ".join(f"{k} = {_shown(v)}" for k, v in c.values.items() if not isinstance(v, dict))
+
+
+@dataclass(frozen=True, eq=False)
+class Outcome:
+    """What the CLI reports: the analysis and the certificate (``None`` when not certified)."""
+
+    analysis: FormationAnalysis
+    certificate: Certificate | None
+
+    def payload(self, path: Path | None = None) -> dict:
+        """The ``--json`` object: status, bounds, every condition and every record, also on failure."""
+        a = self.analysis
+        return {
+            "design": "formation-uav-ugv", "status": a.status, "message": a.message(),
+            "certificate": str(path) if path is not None else None,
+            "digest": self.certificate.digest if self.certificate is not None else None,
+            "verified": self.certificate is not None, "paper_problem": a.spec.is_paper_problem,
+            "straight_line": a.spec.is_straight_line,
+            "simulation": {**a.spec.simulation.to_dict(), "steps": a.spec.simulation.steps},
+            "bounds": dict(a.bounds), "proved": {k: a.certified and a.bounds[k] is not None for k in a.bounds},
+            "estimator": dict(a.estimator), "theorem3_unproved": dict(a.theorem3), "uav": dict(a.uav),
+            "collision": dict(a.collision), "conditions": [{"name": c.name, **c.record()} for c in a.conditions],
+        }
+
+    def text(self, path: Path | None = None) -> str:
+        """Human-readable report: conditions, the stated bounds, what is not stated and why."""
+        a, spec = self.analysis, self.analysis.spec
+        head = f"certified: {path}" if a.certified else "NOT certified (no certificate written)"
+        source = ("li2025 §5.1 (our graph for the missing Figure 3, our circular leader)" if spec.is_paper_problem
+                  else "li2025 comparative experiment 2 (leader on a straight line)" if spec.is_straight_line
+                  else "li2025, own problem")
+        sim = spec.simulation
+        lines = [head, f"  {source}; 6 UAVs, 3 UGVs; horizon t_end = {sim.t_end:g} s, dt = {sim.dt:g} s "
+                       f"({sim.steps} steps)",
+                 "  conditions:", f"    {'condition':<20}{'verdict':<8}values"]
+        for c in a.conditions:
+            lines.append(f"    {c.name:<20}{c.verdict:<8}{_values(c)}")
+        proved = "proved: " if a.certified else ""
+        e, t, b = a.estimator, a.theorem3, a.bounds
+        lines.append("  bounds:" if a.certified else "  bounds (NOT certified: nothing below is proved):")
+        for name, c in e["coordinates"].items():
+            lines.append(f"    estimator_time_{name:<6}{b[f'estimator_time_{name}']:>10.6g} s  {proved}π m/(2√(C D)) "
+                         f"= {c['T']:.6g} s (C = {c['C']:g}, D = {c['D']:g}, m = {e['m']:g})")
+        lines += [f"    estimator_time      {b['estimator_time']:>10.6g} s  {proved}T_s = max (the text's 'T_s < max' "
+                  "reads ≤)",
+                  f"    uav_tracking_time   {'—':>10}    NOT stated: Theorem 2 is asymptotic (LaSalle)",
+                  f"    ugv_formation_time  {'—':>10}    NOT stated: Theorem 3 gives {t['t_max_unproved']:.6g} s "
+                  f"(α = {t['alpha']:.6g}, β = {t['beta']:.6g}, ϖ = {t['varpi']:g}; the printed formula "
+                  f"{t['t_printed_formula']:.6g} s), not proved:"]
+        lines += [f"      {reason}" for reason in t["reasons"]]
+        lines.append(f"    min_distance        {'—':>10}    NOT stated: R_in = {a.collision['R_in']:g}; the RPF keeps "
+                     "the UGVs apart only if g_i stays finite (unproved); the simulation measures it")
+        if not a.certified:
+            lines.append(f"  {a.message()}")
+        if self.certificate is not None:
+            lines.append(f"  digest: {self.certificate.digest}")
+        return "\n".join(lines)

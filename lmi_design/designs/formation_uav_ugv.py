@@ -1,0 +1,201 @@
+"""Design ``formation-uav-ugv``: fixed-time UAV–UGV formation with a distributed estimator, collision
+avoidance, input saturation, actuator attacks and disturbances (li2025), closed form.
+
+li2025 (Y. Li et al., Entropy 2025, 27, 538) has six UAVs (unicycles) estimate a virtual leader with a
+fixed-time sliding-mode estimator and track it in formation, while three UGVs (double integrators
+under saturation, attacks and disturbances) keep a triangle around it with a repulsive potential
+in their sliding manifold.  Nothing is synthesised: the problem
+(:class:`~stability.li2025_problem.LiProblem`) carries every gain.  This design checks the
+hypotheses the paper states, each with its value and verdict, and states what follows from them —
+only the estimator's settling times.
+
+The four pieces of the pattern: :class:`FormationUavUgvSpec`
+(:mod:`lmi_design.designs._formation_spec`), :func:`design`, :func:`rebuild`
+(:mod:`lmi_design.designs._formation_verify`) and the scenario ``sims.li2025_certificate``.  The
+conditions and numbers are :mod:`lmi_design.designs._formation_conditions` (the formulas in
+:mod:`stability.li2025_bounds`); the certificate's records and the CLI's report
+:mod:`lmi_design.designs._formation_report`.
+
+**What is certified.**  A certificate is issued when every condition holds.  ``bounds`` states the
+estimator's ``estimator_time_x``, ``_y``, ``_theta`` (``π m/(2√(C D))``, rounded up) and
+``estimator_time = T_s``, their maximum (3.1416 s for §5.1); ``uav_tracking_time`` (Theorem 2 is
+asymptotic), ``ugv_formation_time`` and ``min_distance_guarantee`` are ``null``.  Theorem 3's time
+(14.344 s for §5.1, ours; 7.172 s by the printed formula) is kept in the check
+``theorem3.t_max_unproved`` with ``"proved": false`` and the reasons it is not a bound
+(docs/certificate.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from lmi_design.certificate import Certificate, toolbox_version
+from lmi_design.designs._formation_conditions import (
+    UNPROVED_REASONS,
+    Condition,
+    collision_record,
+    estimator_record,
+    formation_conditions,
+    stated_bounds,
+    theorem3_record,
+    uav_record,
+)
+from lmi_design.designs._formation_report import Outcome, certificate_assumptions, certificate_checks
+from lmi_design.designs._formation_spec import FormationSimulation, FormationUavUgvSpec, gains_from_problem
+from lmi_design.designs._formation_verify import rebuild
+from lmi_design.registry import DesignEntry
+from stability.errors import InfeasibleError, SpecError
+
+__all__ = [
+    "FormationUavUgvSpec",
+    "FormationSimulation",
+    "FormationAnalysis",
+    "Condition",
+    "NotCertifiedError",
+    "Outcome",
+    "UNPROVED_REASONS",
+    "analyse",
+    "design",
+    "run",
+    "rebuild",
+    "gains_from_problem",
+    "DESIGN",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class FormationAnalysis:
+    """Everything the design computes before it writes a certificate.
+
+    Attributes
+    ----------
+    spec : FormationUavUgvSpec
+    conditions : tuple of Condition
+        :func:`~lmi_design.designs._formation_conditions.formation_conditions` (every one required).
+    estimator : dict
+        The estimator's settling times per coordinate and ``T_s`` (proved).
+    uav : dict
+        Why the UAVs' tracking time is not stated.
+    theorem3 : dict
+        Theorem 3's ``α``, ``β``, unproved time, the printed formula's and the reasons.
+    collision : dict
+        ``R_in`` and why no distance is guaranteed.
+    bounds : dict
+        The certificate's ``bounds``.
+
+    Examples
+    --------
+    >>> a = analyse(FormationUavUgvSpec())
+    >>> a.status, a.bounds["estimator_time"], a.bounds["ugv_formation_time"], round(a.theorem3["t_max_unproved"], 3)
+    ('certified', 3.1416, None, 14.344)
+    """
+
+    spec: FormationUavUgvSpec
+    conditions: tuple[Condition, ...]
+    estimator: dict
+    uav: dict
+    theorem3: dict
+    collision: dict
+    bounds: dict
+
+    @property
+    def gating_failures(self) -> tuple[Condition, ...]:
+        """The conditions that fail (each refuses the certificate)."""
+        return tuple(c for c in self.conditions if not c.holds)
+
+    @property
+    def certified(self) -> bool:
+        """Whether a certificate can be issued: every condition holds."""
+        return not self.gating_failures
+
+    @property
+    def status(self) -> str:
+        """``certified`` or ``not-certified``."""
+        return "certified" if self.certified else "not-certified"
+
+    def message(self) -> str:
+        """One sentence: each failing condition with its values, or that all hold."""
+        parts = [f"condition {c.name} fails: {c.expression} ("
+                 + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in c.values.items())
+                 + ")" for c in self.gating_failures]
+        return "; ".join(parts) or "every condition li2025 states holds"
+
+
+def analyse(spec: FormationUavUgvSpec) -> FormationAnalysis:
+    """Evaluate every condition and the stated numbers (no certificate yet)."""
+    if not isinstance(spec, FormationUavUgvSpec):
+        raise SpecError("spec", f"expected FormationUavUgvSpec, got {type(spec).__name__}")
+    problem = spec.problem
+    return FormationAnalysis(spec, formation_conditions(problem), estimator_record(problem), uav_record(problem),
+                             theorem3_record(problem, spec.simulation.varpi), collision_record(problem),
+                             stated_bounds(problem))
+
+
+class NotCertifiedError(InfeasibleError):
+    """A condition li2025 states fails; the message names each with its values.
+
+    ``analysis`` holds every verdict.
+    """
+
+    def __init__(self, analysis: FormationAnalysis) -> None:
+        self.analysis = analysis
+        super().__init__(analysis.message())
+
+
+def _certify(analysis: FormationAnalysis) -> Certificate:
+    from lmi_design.verify import verify
+
+    draft = Certificate.create(
+        design="formation-uav-ugv", problem=analysis.spec.to_dict(), decision={},
+        gains=gains_from_problem(analysis.spec.problem), bounds=dict(analysis.bounds),
+        assumptions=certificate_assumptions(analysis), checks=certificate_checks(analysis),
+        solver={"name": "none", "version": toolbox_version(), "status": "closed-form",
+                "note": "no decision variables: closed-form conditions of li2025"},
+    )
+    report = verify(draft)
+    if not report.verified:  # the design and the verifier share every formula: this is a bug
+        raise InfeasibleError(f"the certificate could not be verified ({report.message})")
+    return draft.replace(verification=report.to_dict())
+
+
+def design(spec: FormationUavUgvSpec, *, solver: str | None = None) -> Certificate:
+    """Check li2025's conditions and return a verified certificate.
+
+    ``solver`` is accepted for the registry's signature and must be ``None`` (nothing is solved).
+
+    Raises
+    ------
+    NotCertifiedError
+        A condition fails (``condition assumption4_offsets fails: …``); ``.analysis`` holds every verdict.
+
+    Examples
+    --------
+    >>> cert = design(FormationUavUgvSpec())
+    >>> cert.bounds["estimator_time"], cert.gains["ugv"]["K1"], cert.verification["verdict"]
+    (3.1416, 8.0, 'VERIFIED')
+    """
+    if solver is not None:
+        raise SpecError("--solver", "formation-uav-ugv solves nothing (closed-form conditions)")
+    analysis = analyse(spec)
+    if not analysis.certified:
+        raise NotCertifiedError(analysis)
+    return _certify(analysis)
+
+
+def run(spec: FormationUavUgvSpec) -> Outcome:
+    """The CLI's run: the analysis and, when certified, the verified certificate."""
+    analysis = analyse(spec)
+    return Outcome(analysis, _certify(analysis) if analysis.certified else None)
+
+
+DESIGN = DesignEntry(
+    name="formation-uav-ugv",
+    summary="fixed-time UAV-UGV formation: estimator, collision avoidance, saturation, attacks (li2025), closed form",
+    spec_type=FormationUavUgvSpec,
+    design=design,
+    rebuild=rebuild,
+    example="formation_uav_ugv.toml",
+    scenario="sims.li2025_certificate",
+    examples={"circle": "formation_uav_ugv.toml", "straight-line": "formation_uav_ugv_straight_line.toml",
+              "table1-order": "formation_uav_ugv_table1_order.toml"},
+)
