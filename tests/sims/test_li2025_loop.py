@@ -1,0 +1,87 @@
+"""li2025's closed loop, its metrics and its scenario: the batching, the stop of a colliding controller, the record."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from lmi_design.designs import formation_uav_ugv as fu
+from sims.li2025_certificate import simulate_certificate, summary
+from sims.li2025_loop import simulate_formation
+from sims.li2025_metrics import formation_metrics, ugv_metrics
+from sims.li2025_ugv import UgvLaw
+from stability.errors import SpecError
+from stability.li2025_problem import LI2025_PROBLEM, LI2025_TABLE1_ORDER
+
+
+def test_the_batched_baseline_is_the_baseline_law() -> None:
+    """The loop runs the proposed law for both rows, with ϕ̂ ≡ 0 on the baseline's: that is UgvLaw("baseline")."""
+    rng = np.random.default_rng(4)
+    positions = np.array(LI2025_PROBLEM.ugv_positions) + rng.normal(scale=0.3, size=(3, 2))
+    velocities = rng.normal(scale=0.2, size=(3, 2))
+    adaptive = np.column_stack([rng.uniform(0, 1, 3), np.zeros((3, 2))])
+    proposed = UgvLaw(LI2025_PROBLEM, variant="proposed").command(1.3, positions, velocities, adaptive)[0]
+    baseline = UgvLaw(LI2025_PROBLEM, variant="baseline").command(1.3, positions, velocities,
+                                                                  adaptive + [0.0, 0.7, -0.4])[0]
+    np.testing.assert_allclose(proposed, baseline, rtol=1e-14)
+
+
+def test_a_short_run_records_everything() -> None:
+    run = simulate_formation(LI2025_PROBLEM, t_end=1.0, dt=5e-3, record_every=20)
+    assert run.estimates.shape == (11, 9, 3) and run.uav_positions.shape == (11, 6, 3)
+    assert set(run.ugv) == {"proposed", "baseline"} and not run.diverged
+    np.testing.assert_allclose(run.ugv["proposed"].positions[0], LI2025_PROBLEM.ugv_positions)
+    assert run.ugv["baseline"].adaptive[..., 1:].max() == 0.0      # ϕ̂ stays 0 for the baseline
+    metrics = formation_metrics(run)
+    json.dumps(metrics, allow_nan=False)
+    assert metrics["ugv"]["proposed"]["min_ugv_distance"] > LI2025_PROBLEM.ugv.R_in
+
+
+def test_a_colliding_controller_is_stopped_and_the_other_goes_on() -> None:
+    """Table 1's printed order makes UGVs 2 and 3 swap places head-on: the RPF has no repulsive direction."""
+    run = simulate_formation(LI2025_TABLE1_ORDER, t_end=9.0, dt=5e-3, record_every=20)
+    assert not run.diverged
+    baseline = run.ugv["baseline"]
+    assert baseline.stopped_at is not None and 6.0 < baseline.stopped_at < 9.0
+    assert run.ugv["proposed"].stopped_at is None                  # still running when the baseline stopped
+    metrics = formation_metrics(run)
+    assert metrics["ugv"]["baseline"]["stopped_at"] == baseline.stopped_at
+    assert metrics["ugv"]["baseline"]["collision_free"] is False
+
+
+def test_ugv_metrics_stop_at_the_collision() -> None:
+    t = np.linspace(0.0, 2.0, 5)
+    offsets = np.array([[-4.0, -4.0], [4.0, -4.0], [0.0, 4.0]])
+    positions = np.repeat(offsets[None], 5, axis=0)
+    commands = np.zeros_like(positions)
+    commands[3:] = np.nan                                            # after the stop: not finite
+    m = ugv_metrics(t, positions, commands, np.zeros((5, 2)), offsets, R_in=3.0, saturation=5.0, stopped_at=1.5)
+    assert m["largest_command"] == 0.0 and m["stopped_at"] == 1.5 and not m["collision_free"]
+
+
+@pytest.fixture(scope="module")
+def short_certificate():
+    spec = fu.FormationUavUgvSpec.from_dict({"simulation": {"t_end": 1.0, "dt": 0.005}})
+    return fu.design(spec)
+
+
+def test_scenario_writes_the_issue_keys(short_certificate, tmp_path) -> None:
+    result = simulate_certificate(short_certificate, out_dir=tmp_path)
+    written = json.loads((tmp_path / "metrics.json").read_text())
+    for name in ("proposed", "baseline"):
+        row = written["ugv"][name]
+        for key in ("formation_convergence_time", "residual_error", "min_ugv_distance", "R_in",
+                    "final_formation_error", "saturated_share"):
+            assert key in row, (name, key)
+    assert written["bounds"]["estimator_T_s"] == pytest.approx(3.14159, rel=1e-4)
+    assert written["certificate_digest"] == short_certificate.digest
+    assert sum(p.suffix == ".png" for p in result.paths) == 6
+    assert "proposed" in summary(result.metrics)
+
+
+def test_scenario_refuses_other_designs(short_certificate) -> None:
+    with pytest.raises(SpecError, match="certificate.design"):
+        simulate_certificate(dataclasses.replace(short_certificate, design="consensus-asde", digest=""))
