@@ -1,7 +1,7 @@
 """Scenario of the ``formation-uav-ugv`` design: simulate a certificate's problem with both UGV controllers.
 
 The certificate's ``problem`` is a :class:`stability.li2025_problem.LiProblem` plus a
-``[simulation]`` table (``t_end``, default 150 s; ``dt``, default 1 ms). One run
+``[simulation]`` table (``t_end``, default 150 s; ``dt``, default 5 ms). One run
 (:func:`sims.li2025_loop.simulate_formation`): the estimator and the six UAVs, and the three UGVs
 under li2025's controller (``proposed``) and under ref. [11]'s (``baseline``), from the same start.
 
@@ -34,8 +34,8 @@ __all__ = ["FormationResult", "DEFAULT_T_END", "DEFAULT_DT", "simulate_certifica
 DESIGN_NAME = "formation-uav-ugv"
 #: Horizon [s]: the paper's convergence times are 70–120 s.
 DEFAULT_T_END = 150.0
-#: RK4 step [s].
-DEFAULT_DT = 1e-3
+#: RK4 step [s] (converged: benchmarks/li2025_steps.py).
+DEFAULT_DT = 5e-3
 _RECORD_STEP = 0.1
 
 

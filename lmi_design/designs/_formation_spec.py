@@ -43,14 +43,14 @@ class FormationSimulation:
     t_end : float
         Horizon [s], ``> 0`` (default 150 s: the paper's convergence times are 72–120 s).
     dt : float
-        Fixed step [s], ``> 0`` with ``t_end/dt`` an integer to 1e-9 (default 1e-3 s).
+        Fixed step [s], ``> 0`` with ``t_end/dt`` an integer to 1e-9 (default 5e-3 s: converged to 2e-5 m, benchmarks/li2025_steps.py).
     varpi : float
         Lemma 3's ``ϖ ∈ (0, 1)`` (default 0.5, ours: the paper prints none).
 
     Examples
     --------
     >>> FormationSimulation.from_dict({}).to_dict(), FormationSimulation().steps
-    ({'t_end': 150.0, 'dt': 0.001, 'varpi': 0.5}, 150000)
+    ({'t_end': 150.0, 'dt': 0.005, 'varpi': 0.5}, 30000)
     >>> FormationSimulation.from_dict({"dt": 0.007})
     Traceback (most recent call last):
     ...
@@ -58,7 +58,7 @@ class FormationSimulation:
     """
 
     t_end: float = 150.0
-    dt: float = 1e-3
+    dt: float = 5e-3
     varpi: float = 0.5
 
     def __post_init__(self) -> None:
@@ -102,7 +102,7 @@ class FormationUavUgvSpec:
     --------
     >>> spec = FormationUavUgvSpec.from_dict({"leader": {"turn_rate": 0.0}, "simulation": {"t_end": 120.0}})
     >>> spec.is_straight_line, spec.simulation.steps, spec.n_ugv
-    (True, 120000, 3)
+    (True, 24000, 3)
     >>> FormationUavUgvSpec.from_dict(spec.to_dict()) == spec
     True
     >>> FormationUavUgvSpec.from_dict({"ugv": {"R_in": 6.0}})

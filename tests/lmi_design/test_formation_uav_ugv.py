@@ -65,7 +65,7 @@ def test_embedded_examples_are_section51_and_experiment2_in_full() -> None:
     spec = fm.FormationUavUgvSpec.from_dict(config)
     assert spec == fm.FormationUavUgvSpec() and spec.is_paper_problem and not spec.is_straight_line
     assert config == spec.to_dict()  # every section and every key written out, nothing left to a default
-    assert config["simulation"] == {"t_end": 150.0, "dt": 0.001, "varpi": 0.5} and spec.simulation.steps == 150000
+    assert config["simulation"] == {"t_end": 150.0, "dt": 0.005, "varpi": 0.5} and spec.simulation.steps == 30000
     assert example_text("formation-uav-ugv", "circle") == example_text("formation-uav-ugv")
     line = tomllib.loads(example_text("formation-uav-ugv", "straight-line"))
     assert LiProblem.from_dict(line) == LI2025_STRAIGHT_LINE and line["leader"]["turn_rate"] == 0.0
@@ -206,7 +206,7 @@ def test_uav_and_collision_records(certificate) -> None:
 
 def test_certificate_problem_rebuilds_the_problem(certificate) -> None:
     assert LiProblem.from_dict(certificate.problem) == LI2025_PROBLEM
-    assert certificate.problem["simulation"] == {"t_end": 150.0, "dt": 0.001, "varpi": 0.5}
+    assert certificate.problem["simulation"] == {"t_end": 150.0, "dt": 0.005, "varpi": 0.5}
     assert get_design("formation-uav-ugv").scenario == "sims.li2025_certificate"
     assert certificate.gains["ugv"]["h_a"] == pytest.approx((2 - 1.5 / 3.8) * 0.1 ** (1.5 / 3.8 - 1), rel=1e-14)
     assert {k: v for k, v in certificate.gains["uav"].items()} == LI2025_PROBLEM.uav.to_dict()
@@ -318,7 +318,7 @@ def test_json_output(tmp_path, capsys) -> None:
     assert payload["proved"] == {"estimator_time_x": True, "estimator_time_y": True, "estimator_time_theta": True,
                                  "estimator_time": True, "uav_tracking_time": False, "ugv_formation_time": False,
                                  "min_distance_guarantee": False}
-    assert payload["theorem3_unproved"]["proved"] is False and payload["simulation"]["steps"] == 150000
+    assert payload["theorem3_unproved"]["proved"] is False and payload["simulation"]["steps"] == 30000
     assert {c["name"]: c["verdict"] for c in payload["conditions"]}["assumption4_offsets"] == "holds"
 
 
