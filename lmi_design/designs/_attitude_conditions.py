@@ -20,13 +20,13 @@ One computation for the design and the verifier, from the spec alone:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from decimal import ROUND_CEILING, Decimal, localcontext
 from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
+from lmi_design.designs._closed_form import Condition
 from stability.deferred_constraints import iota_limit
 from stability.wu2025_example import wu2025_sigma_min
 from stability.wu2025_parameters import odd_fraction, wu2025_settling_bound
@@ -54,40 +54,6 @@ UNPROVED_REASONS = (
 )
 #: The certificate's ``bounds``: ``trigger_interval_max`` stated, the others ``null`` (not proved / not known).
 BOUND_KEYS = ("trigger_interval_max", "trigger_interval_min", "t_max", "constraints_from")
-
-
-@dataclass(frozen=True)
-class Condition:
-    """One hypothesis of wu2025's theorem, evaluated.
-
-    Attributes
-    ----------
-    name : str
-        Short id, e.g. ``"assumption1_graph"``.
-    expression : str
-        The condition in the paper's symbols.
-    values : dict
-        The quantities it uses (JSON values: numbers, lists, strings).
-    holds : bool
-    source : str
-        Where wu2025 states it.
-    """
-
-    name: str
-    expression: str
-    values: dict
-    holds: bool
-    source: str
-
-    @property
-    def verdict(self) -> str:
-        """``holds`` or ``fails``."""
-        return "holds" if self.holds else "fails"
-
-    def record(self) -> dict:
-        """JSON form: expression, values, verdict, required (always: every condition gates), source."""
-        return {"expression": self.expression, "values": dict(self.values), "verdict": self.verdict,
-                "required": True, "source": self.source}
 
 
 def round_up(value: Fraction, digits: int = DIGITS) -> float:

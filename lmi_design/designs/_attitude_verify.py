@@ -29,6 +29,7 @@ from lmi_design.designs._attitude_conditions import (
 )
 from lmi_design.designs._attitude_report import CHECK_PREFIXES, verifiable_checks
 from lmi_design.designs._attitude_spec import AttitudeSelftriggeredSpec, gains_from_problem
+from lmi_design.designs._closed_form import field_claims
 from lmi_design.designs._common import matches
 from lmi_design.registry import Claim, Rebuilt
 
@@ -39,14 +40,8 @@ _NOT_STATED = {"trigger_interval_min": "a formula: sup|d eps*/dt| is not known a
                "constraints_from": "not proved: rests on the same steps as t_max"}
 
 
-def _field_claims(kind: str, stored: Mapping[str, Any], recomputed: Mapping[str, Any], meaning: str) -> list[Claim]:
-    claims = [Claim(f"{kind}.{key}", stored.get(key), value, key in stored and matches(stored[key], value),
-                    _NOT_STATED.get(key, meaning) if value is None else meaning)
-              for key, value in recomputed.items()]
-    extra = sorted(set(stored) - set(recomputed))
-    if extra:
-        claims.append(Claim(kind, sorted(stored), list(recomputed), False, f"unknown {kind} stated: {extra}"))
-    return claims
+def _field_claims(kind: str, stored: Any, recomputed: Mapping[str, Any], meaning: str) -> list[Claim]:
+    return field_claims(kind, stored, recomputed, meaning, _NOT_STATED)
 
 
 def rebuild(certificate: Certificate) -> Rebuilt:

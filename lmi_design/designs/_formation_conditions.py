@@ -22,13 +22,13 @@ One computation for the design and the verifier, from the spec alone:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from decimal import ROUND_CEILING, Decimal, localcontext
 from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
+from lmi_design.designs._closed_form import Condition
 from stability.li2025_bounds import COORDINATES, estimator_lemma1_constants, estimator_settling, theorem3_numbers
 from stability.li2025_problem import N_UAV, N_UGV, LiProblem
 
@@ -65,40 +65,6 @@ COLLISION_REASON = ("the RPF (35) enters the manifold (38) through g_i = g0 + Σ
 #: The certificate's ``bounds``: the estimator's times stated, the others ``null`` (not proved).
 BOUND_KEYS = ("estimator_time_x", "estimator_time_y", "estimator_time_theta", "estimator_time",
               "uav_tracking_time", "ugv_formation_time", "min_distance_guarantee")
-
-
-@dataclass(frozen=True)
-class Condition:
-    """One hypothesis li2025 states, evaluated.
-
-    Attributes
-    ----------
-    name : str
-        Short id, e.g. ``"assumption2_graph"``.
-    expression : str
-        The condition in the paper's symbols.
-    values : dict
-        The quantities it uses (JSON values: numbers, lists, strings, booleans).
-    holds : bool
-    source : str
-        Where li2025 states it.
-    """
-
-    name: str
-    expression: str
-    values: dict
-    holds: bool
-    source: str
-
-    @property
-    def verdict(self) -> str:
-        """``holds`` or ``fails``."""
-        return "holds" if self.holds else "fails"
-
-    def record(self) -> dict:
-        """JSON form: expression, values, verdict, required (always: every condition gates), source."""
-        return {"expression": self.expression, "values": dict(self.values), "verdict": self.verdict,
-                "required": True, "source": self.source}
 
 
 def round_up(value: float, digits: int = DIGITS) -> float:

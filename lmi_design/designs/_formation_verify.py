@@ -22,6 +22,7 @@ from typing import Any, Mapping
 
 from lmi_design.certificate import Certificate
 from lmi_design.conditions import ConditionSet
+from lmi_design.designs._closed_form import field_claims
 from lmi_design.designs._common import matches
 from lmi_design.designs._formation_conditions import (
     collision_record,
@@ -43,19 +44,7 @@ _NOT_STATED = {"uav_tracking_time": "not proved: Theorem 2 is asymptotic (LaSall
 
 
 def _claims(kind: str, stored: Any, recomputed: Mapping[str, Any], meaning: str) -> list[Claim]:
-    """One claim per key of ``recomputed`` (a nested table, such as ``gains.ugv``, one per leaf key)."""
-    stored = stored if isinstance(stored, Mapping) else {}
-    claims = []
-    for key, value in recomputed.items():
-        if isinstance(value, Mapping):
-            claims += _claims(f"{kind}.{key}", stored.get(key), value, meaning)
-        else:
-            claims.append(Claim(f"{kind}.{key}", stored.get(key), value, key in stored and matches(stored[key], value),
-                                _NOT_STATED.get(key, meaning) if value is None else meaning))
-    extra = sorted(set(stored) - set(recomputed))
-    if extra:
-        claims.append(Claim(kind, sorted(stored), list(recomputed), False, f"unknown {kind} stated: {extra}"))
-    return claims
+    return field_claims(kind, stored, recomputed, meaning, _NOT_STATED)
 
 
 def rebuild(certificate: Certificate) -> Rebuilt:

@@ -25,7 +25,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from lmi_design.certificate import Certificate, toolbox_version
+from lmi_design.certificate import Certificate
+from lmi_design.designs._closed_form import NotCertifiedError, Verdicts, certify
 from lmi_design.designs._attitude_conditions import (
     UNPROVED_REASONS,
     Condition,
@@ -38,7 +39,7 @@ from lmi_design.designs._attitude_report import Outcome, certificate_assumptions
 from lmi_design.designs._attitude_spec import AttitudeSelftriggeredSpec, AttitudeSimulation, gains_from_problem
 from lmi_design.designs._attitude_verify import rebuild
 from lmi_design.registry import DesignEntry
-from stability.errors import InfeasibleError, SpecError
+from stability.errors import SpecError
 
 __all__ = [
     "AttitudeSelftriggeredSpec",
@@ -58,7 +59,7 @@ __all__ = [
 
 
 @dataclass(frozen=True, eq=False)
-class AttitudeAnalysis:
+class AttitudeAnalysis(Verdicts):
     """Everything the design computes before it writes a certificate.
 
     Attributes
@@ -86,27 +87,8 @@ class AttitudeAnalysis:
     trigger: dict
     bounds: dict
 
-    @property
-    def gating_failures(self) -> tuple[Condition, ...]:
-        """The conditions that fail (each refuses the certificate)."""
-        return tuple(c for c in self.conditions if not c.holds)
+    ALL_HOLD = "every condition of wu2025's theorem holds"
 
-    @property
-    def certified(self) -> bool:
-        """Whether a certificate can be issued: every condition holds."""
-        return not self.gating_failures
-
-    @property
-    def status(self) -> str:
-        """``certified`` or ``not-certified``."""
-        return "certified" if self.certified else "not-certified"
-
-    def message(self) -> str:
-        """One sentence: each failing condition with its values, or that all hold."""
-        parts = [f"condition {c.name} fails: {c.expression} ("
-                 + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in c.values.items())
-                 + ")" for c in self.gating_failures]
-        return "; ".join(parts) or "every condition of wu2025's theorem holds"
 
 
 def analyse(spec: AttitudeSelftriggeredSpec) -> AttitudeAnalysis:
@@ -118,31 +100,10 @@ def analyse(spec: AttitudeSelftriggeredSpec) -> AttitudeAnalysis:
                             trigger_record(problem), stated_bounds(problem))
 
 
-class NotCertifiedError(InfeasibleError):
-    """A condition of wu2025's theorem fails; the message names each with its values.
-
-    ``analysis`` holds every verdict.
-    """
-
-    def __init__(self, analysis: AttitudeAnalysis) -> None:
-        self.analysis = analysis
-        super().__init__(analysis.message())
-
-
 def _certify(analysis: AttitudeAnalysis) -> Certificate:
-    from lmi_design.verify import verify
-
-    draft = Certificate.create(
-        design="attitude-selftriggered", problem=analysis.spec.to_dict(), decision={},
-        gains=gains_from_problem(analysis.spec.problem), bounds=dict(analysis.bounds),
-        assumptions=certificate_assumptions(analysis), checks=certificate_checks(analysis),
-        solver={"name": "none", "version": toolbox_version(), "status": "closed-form",
-                "note": "no decision variables: closed-form conditions of wu2025's theorem"},
-    )
-    report = verify(draft)
-    if not report.verified:  # the design and the verifier share every formula: this is a bug
-        raise InfeasibleError(f"the certificate could not be verified ({report.message})")
-    return draft.replace(verification=report.to_dict())
+    return certify(design="attitude-selftriggered", problem=analysis.spec.to_dict(), gains=gains_from_problem(analysis.spec.problem),
+                   bounds=dict(analysis.bounds), assumptions=certificate_assumptions(analysis),
+                   checks=certificate_checks(analysis), note="no decision variables: closed-form conditions of wu2025's theorem")
 
 
 def design(spec: AttitudeSelftriggeredSpec, *, solver: str | None = None) -> Certificate:

@@ -29,7 +29,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from lmi_design.certificate import Certificate, toolbox_version
+from lmi_design.certificate import Certificate
+from lmi_design.designs._closed_form import NotCertifiedError, Verdicts, certify
 from lmi_design.designs._formation_conditions import (
     UNPROVED_REASONS,
     Condition,
@@ -44,7 +45,7 @@ from lmi_design.designs._formation_report import Outcome, certificate_assumption
 from lmi_design.designs._formation_spec import FormationSimulation, FormationUavUgvSpec, gains_from_problem
 from lmi_design.designs._formation_verify import rebuild
 from lmi_design.registry import DesignEntry
-from stability.errors import InfeasibleError, SpecError
+from stability.errors import SpecError
 
 __all__ = [
     "FormationUavUgvSpec",
@@ -64,7 +65,7 @@ __all__ = [
 
 
 @dataclass(frozen=True, eq=False)
-class FormationAnalysis:
+class FormationAnalysis(Verdicts):
     """Everything the design computes before it writes a certificate.
 
     Attributes
@@ -98,27 +99,8 @@ class FormationAnalysis:
     collision: dict
     bounds: dict
 
-    @property
-    def gating_failures(self) -> tuple[Condition, ...]:
-        """The conditions that fail (each refuses the certificate)."""
-        return tuple(c for c in self.conditions if not c.holds)
+    ALL_HOLD = "every condition li2025 states holds"
 
-    @property
-    def certified(self) -> bool:
-        """Whether a certificate can be issued: every condition holds."""
-        return not self.gating_failures
-
-    @property
-    def status(self) -> str:
-        """``certified`` or ``not-certified``."""
-        return "certified" if self.certified else "not-certified"
-
-    def message(self) -> str:
-        """One sentence: each failing condition with its values, or that all hold."""
-        parts = [f"condition {c.name} fails: {c.expression} ("
-                 + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in c.values.items())
-                 + ")" for c in self.gating_failures]
-        return "; ".join(parts) or "every condition li2025 states holds"
 
 
 def analyse(spec: FormationUavUgvSpec) -> FormationAnalysis:
@@ -131,31 +113,10 @@ def analyse(spec: FormationUavUgvSpec) -> FormationAnalysis:
                              stated_bounds(problem))
 
 
-class NotCertifiedError(InfeasibleError):
-    """A condition li2025 states fails; the message names each with its values.
-
-    ``analysis`` holds every verdict.
-    """
-
-    def __init__(self, analysis: FormationAnalysis) -> None:
-        self.analysis = analysis
-        super().__init__(analysis.message())
-
-
 def _certify(analysis: FormationAnalysis) -> Certificate:
-    from lmi_design.verify import verify
-
-    draft = Certificate.create(
-        design="formation-uav-ugv", problem=analysis.spec.to_dict(), decision={},
-        gains=gains_from_problem(analysis.spec.problem), bounds=dict(analysis.bounds),
-        assumptions=certificate_assumptions(analysis), checks=certificate_checks(analysis),
-        solver={"name": "none", "version": toolbox_version(), "status": "closed-form",
-                "note": "no decision variables: closed-form conditions of li2025"},
-    )
-    report = verify(draft)
-    if not report.verified:  # the design and the verifier share every formula: this is a bug
-        raise InfeasibleError(f"the certificate could not be verified ({report.message})")
-    return draft.replace(verification=report.to_dict())
+    return certify(design="formation-uav-ugv", problem=analysis.spec.to_dict(), gains=gains_from_problem(analysis.spec.problem),
+                   bounds=dict(analysis.bounds), assumptions=certificate_assumptions(analysis),
+                   checks=certificate_checks(analysis), note="no decision variables: closed-form conditions of li2025")
 
 
 def design(spec: FormationUavUgvSpec, *, solver: str | None = None) -> Certificate:
