@@ -77,3 +77,43 @@ def real_matrix(value: Any, name: str, rows: int, why: str) -> tuple[tuple[float
         raise DimensionError(name, f"expected {rows}×3{why}, got {len(value)} rows")
     return tuple(real_vector(r, f"{name}[{i}]", 3, " (gains 1, 2, 3)")  # type: ignore[misc]
                  for i, r in enumerate(value))
+
+
+def prefixed(error: SpecError, prefix: str) -> SpecError:
+    """The same error, of the same class, with its field under ``prefix`` (``c`` → ``gains.c``).
+
+    Examples
+    --------
+    >>> str(prefixed(SpecError("c", "expected 0 < c < 1, got 2"), "gains"))
+    'gains.c: expected 0 < c < 1, got 2'
+    """
+    return type(error)(f"{prefix}.{error.field}", str(error)[len(error.field) + 2:])
+
+
+def nested_floats(array: np.ndarray) -> Any:
+    """``array`` as nested tuples of floats (read-only, hashable: a frozen spec's table)."""
+    return tuple(nested_floats(row) for row in array) if array.ndim > 1 else tuple(float(x) for x in array)
+
+
+def real_table(value: Any, name: str, shape: tuple[int, ...]) -> tuple:
+    """A finite real table of exactly ``shape``, as nested tuples of floats; errors name ``name``.
+
+    Examples
+    --------
+    >>> real_table([[1, 2], [3, 4]], "graph.adjacency", (2, 2))
+    ((1.0, 2.0), (3.0, 4.0))
+    >>> real_table([1, 2], "graph.pinning", (3,))
+    Traceback (most recent call last):
+    ...
+    stability.errors.DimensionError: graph.pinning: expected shape (3,), got (2,)
+    """
+    try:
+        array = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise SpecError(name, f"expected a table of numbers of shape {shape}, got {value!r}") from None
+    if array.shape != tuple(shape):
+        raise DimensionError(name, f"expected shape {tuple(shape)}, got {array.shape}")
+    if not np.isfinite(array).all():
+        raise SpecError(name, "expected finite numbers")
+    return nested_floats(array)
+

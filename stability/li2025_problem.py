@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from stability._checks import finite_number
+from stability._checks import nested_floats, finite_number, prefixed, real_table
 from stability.errors import DimensionError, GraphError, SpecError
 from stability.network import Network
 from stability.sinusoids import SinusoidSum
@@ -38,26 +38,6 @@ __all__ = ["LeaderMotion", "UavGains", "UgvGains", "LiProblem", "LI2025_PROBLEM"
 
 #: §5.1: six UAVs and three UGVs.
 N_UAV, N_UGV = 6, 3
-
-
-def _prefixed(error: SpecError, prefix: str) -> SpecError:
-    return type(error)(f"{prefix}.{error.field}", str(error)[len(error.field) + 2:])
-
-
-def _matrix(value: Any, name: str, shape: tuple[int, ...]) -> tuple:
-    try:
-        array = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise SpecError(name, f"expected a table of numbers of shape {shape}, got {value!r}") from None
-    if array.shape != shape:
-        raise DimensionError(name, f"expected shape {shape}, got {array.shape}")
-    if not np.isfinite(array).all():
-        raise SpecError(name, "expected finite numbers")
-    return _tuples(array)
-
-
-def _tuples(array: np.ndarray) -> Any:
-    return tuple(_tuples(row) for row in array) if array.ndim > 1 else tuple(float(x) for x in array)
 
 
 class _Table:
@@ -252,7 +232,7 @@ def _sinusoid_matrix(value: Any, name: str, shape: tuple[int, int]) -> tuple:
             try:
                 items.append(f if isinstance(f, SinusoidSum) else SinusoidSum.from_dict(f))
             except SpecError as error:
-                raise _prefixed(error, f"{name}[{i}][{k}]") from None
+                raise prefixed(error, f"{name}[{i}][{k}]") from None
         rows.append(tuple(items))
     return tuple(rows)
 
@@ -269,7 +249,7 @@ def _default_adjacency() -> tuple:
         a[i, j] = a[j, i] = 1.0
     for i, j in ((6, 7), (7, 8), (8, 6), (0, 6)):
         a[i, j] = a[j, i] = 1.0
-    return _tuples(a)
+    return nested_floats(a)
 
 
 _UGV_DISTURBANCE = tuple(
@@ -338,20 +318,20 @@ class LiProblem:
     def __post_init__(self) -> None:
         n = N_UAV + N_UGV
         put = lambda name, value: object.__setattr__(self, name, value)  # noqa: E731
-        put("adjacency", _matrix(self.adjacency, "graph.adjacency", (n, n)))
-        put("pinning", _matrix(self.pinning, "graph.pinning", (n,)))
+        put("adjacency", real_table(self.adjacency, "graph.adjacency", (n, n)))
+        put("pinning", real_table(self.pinning, "graph.pinning", (n,)))
         a, b = np.array(self.adjacency), np.array(self.pinning)
         if np.any(a < 0) or np.any(b < 0):
             raise SpecError("graph.adjacency" if np.any(a < 0) else "graph.pinning",
                             "expected nonnegative weights (li2025's graph is unsigned)")
         if not np.allclose(a, a.T) or np.any(np.diag(a) != 0):
             raise SpecError("graph.adjacency", "expected a symmetric adjacency with a zero diagonal (undirected, §2.1)")
-        put("uav_offsets", _matrix(self.uav_offsets, "uav.offsets", (N_UAV, 3)))
-        put("ugv_offsets", _matrix(self.ugv_offsets, "ugv.offsets", (N_UGV, 2)))
-        put("uav_positions", _matrix(self.uav_positions, "initial.uav_positions", (N_UAV, 3)))
-        put("uav_headings", _matrix(self.uav_headings, "initial.uav_headings", (N_UAV,)))
-        put("ugv_positions", _matrix(self.ugv_positions, "initial.ugv_positions", (N_UGV, 2)))
-        put("ugv_velocities", _matrix(self.ugv_velocities, "initial.ugv_velocities", (N_UGV, 2)))
+        put("uav_offsets", real_table(self.uav_offsets, "uav.offsets", (N_UAV, 3)))
+        put("ugv_offsets", real_table(self.ugv_offsets, "ugv.offsets", (N_UGV, 2)))
+        put("uav_positions", real_table(self.uav_positions, "initial.uav_positions", (N_UAV, 3)))
+        put("uav_headings", real_table(self.uav_headings, "initial.uav_headings", (N_UAV,)))
+        put("ugv_positions", real_table(self.ugv_positions, "initial.ugv_positions", (N_UGV, 2)))
+        put("ugv_velocities", real_table(self.ugv_velocities, "initial.ugv_velocities", (N_UGV, 2)))
         if len(self.uav_disturbance) != N_UAV:
             raise DimensionError("uav.disturbance", f"expected {N_UAV} sinusoid sums, got {len(self.uav_disturbance)}")
         put("ugv_disturbance", _sinusoid_matrix(self.ugv_disturbance, "ugv.disturbance", (N_UGV, 2)))
@@ -429,14 +409,14 @@ class LiProblem:
             try:
                 objects[name] = cls_.from_dict({k: tuple(v) if isinstance(v, list) else v for k, v in values.items()})
             except SpecError as error:
-                raise _prefixed(error, name) from None
+                raise prefixed(error, name) from None
             except TypeError as error:
                 raise SpecError(name, str(error)) from None
         uav_disturbance = uav.get("disturbance", base.uav_disturbance)
         try:
             uav_disturbance = tuple(f if isinstance(f, SinusoidSum) else SinusoidSum.from_dict(f) for f in uav_disturbance)
         except SpecError as error:
-            raise _prefixed(error, "uav.disturbance") from None
+            raise prefixed(error, "uav.disturbance") from None
         return cls(adjacency=graph.get("adjacency", base.adjacency), pinning=graph.get("pinning", base.pinning),
                    leader=objects["leader"], uav=objects["uav"], uav_offsets=uav.get("offsets", base.uav_offsets),
                    uav_disturbance=uav_disturbance, ugv=objects["ugv"],

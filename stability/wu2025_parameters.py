@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from stability._checks import finite_number
+from stability._checks import finite_number, prefixed
 from stability.errors import DimensionError, SpecError
 from stability.settling import SettlingTime, practical_fixed_time_bound
 from stability.sinusoids import SinusoidSum
@@ -48,7 +48,7 @@ def _named(build: Any, value: Any, name: str) -> Any:
     try:
         return build(value)
     except SpecError as error:
-        raise type(error)(f"{name}.{error.field}", str(error)[len(error.field) + 2:]) from None
+        raise prefixed(error, name) from None
 
 
 @dataclass(frozen=True)

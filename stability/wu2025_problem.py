@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from stability._checks import prefixed, real_table
 from stability.deferred_constraints import iota_limit
 from stability.errors import DimensionError, SpecError
 from stability.network import Network
@@ -42,22 +43,6 @@ __all__ = ["AttitudeProblem", "WU2025_PROBLEM"]
 _SECTIONS = {"graph": {"adjacency", "pinning"}, "model": {"inertia", "damping", "disturbance"},
              "bounds": {"angle_lower", "angle_upper", "rate_lower", "rate_upper"},
              "leader": {"trajectory"}, "initial": {"angles", "rates"}, "gains": None}
-
-
-def _prefixed(error: SpecError, prefix: str) -> SpecError:
-    return type(error)(f"{prefix}.{error.field}", str(error)[len(error.field) + 2:])
-
-
-def _matrix(value: Any, name: str, shape: tuple[int, int]) -> tuple[tuple[float, ...], ...]:
-    try:
-        array = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise SpecError(name, f"expected a {shape[0]}×{shape[1]} table of numbers, got {value!r}") from None
-    if array.shape != shape:
-        raise DimensionError(name, f"expected shape {shape}, got {array.shape}")
-    if not np.isfinite(array).all():
-        raise SpecError(name, "expected finite numbers")
-    return tuple(tuple(float(x) for x in row) for row in array)
 
 
 @dataclass(frozen=True)
@@ -107,12 +92,12 @@ class AttitudeProblem:
         n = len(self.pinning)
         if n < 1:
             raise DimensionError("graph.pinning", "expected one entry per follower (N >= 1), got none")
-        object.__setattr__(self, "adjacency", _matrix(self.adjacency, "graph.adjacency", (n, n)))
-        object.__setattr__(self, "pinning", _matrix([self.pinning], "graph.pinning", (1, n))[0])
+        object.__setattr__(self, "adjacency", real_table(self.adjacency, "graph.adjacency", (n, n)))
+        object.__setattr__(self, "pinning", real_table([self.pinning], "graph.pinning", (1, n))[0])
         if any(self.adjacency[i][i] != 0.0 for i in range(n)):
             raise SpecError("graph.adjacency", "expected a zero diagonal (no self-loops)")
         for name in ("initial_angles", "initial_rates"):
-            object.__setattr__(self, name, _matrix(getattr(self, name), f"initial.{name[8:]}", (n, 3)))
+            object.__setattr__(self, name, real_table(getattr(self, name), f"initial.{name[8:]}", (n, 3)))
         if len(self.leader) != 3:
             raise DimensionError("leader.trajectory", f"expected 3 entries (φ0, θ0, ψ0), got {len(self.leader)}")
         check_wu2025_graph(self.network)
@@ -183,24 +168,24 @@ class AttitudeProblem:
                                       damping=model.get("damping", WU2025_MODEL.damping),
                                       disturbance=model.get("disturbance", WU2025_MODEL.disturbance))
         except SpecError as error:
-            raise _prefixed(error, "model") from None
+            raise prefixed(error, "model") from None
         bounds = get("bounds")
         try:
             bounds_obj = StateBounds(**{name: bounds.get(name, getattr(WU2025_BOUNDS, name))
                                         for name in _SECTIONS["bounds"]})
         except SpecError as error:
-            raise _prefixed(error, "bounds") from None
+            raise prefixed(error, "bounds") from None
         leader = get("leader").get("trajectory", WU2025_LEADER)
         if isinstance(leader, (str, bytes, Mapping)) or not isinstance(leader, (list, tuple)) or len(leader) != 3:
             raise DimensionError("leader.trajectory", f"expected 3 sinusoid sums (φ0, θ0, ψ0), got {leader!r}")
         try:
             leader_obj = tuple(f if isinstance(f, SinusoidSum) else SinusoidSum.from_dict(f) for f in leader)
         except SpecError as error:
-            raise _prefixed(error, "leader.trajectory") from None
+            raise prefixed(error, "leader.trajectory") from None
         try:
             gains_obj = Wu2025Gains.from_dict(dict(get("gains")))
         except SpecError as error:
-            raise _prefixed(error, "gains") from None
+            raise prefixed(error, "gains") from None
         except TypeError as error:
             raise SpecError("gains", str(error)) from None
         n = len(pinning) if isinstance(pinning, (list, tuple)) else 0

@@ -18,8 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from lmi_design.designs._common import check_keys
-from stability._checks import finite_number
+from lmi_design.designs._common import check_keys, fixed_grid
 from stability.errors import GraphError, SpecError
 from stability.wu2025_problem import WU2025_PROBLEM, AttitudeProblem
 
@@ -27,7 +26,6 @@ __all__ = ["AttitudeSelftriggeredSpec", "AttitudeSimulation", "gains_from_proble
 
 _SIMULATION_KEYS = ("t_end", "dt")
 _PROBLEM_SECTIONS = ("graph", "model", "bounds", "leader", "initial", "gains")
-_STEP_TOLERANCE = 1e-9  # t_end/dt must be an integer to this (float division of decimal inputs)
 
 
 @dataclass(frozen=True)
@@ -58,12 +56,9 @@ class AttitudeSimulation:
     dt: float = 0.001
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "t_end", finite_number(self.t_end, "simulation.t_end", low=0.0))
-        object.__setattr__(self, "dt", finite_number(self.dt, "simulation.dt", low=0.0))
-        ratio = self.t_end / self.dt
-        if ratio < 1.0 - _STEP_TOLERANCE or abs(ratio - round(ratio)) > _STEP_TOLERANCE * max(1.0, ratio):
-            raise SpecError("simulation.dt", f"expected t_end/dt an integer (t_end = {self.t_end:g}), got dt = "
-                                             f"{self.dt:g} (t_end/dt = {ratio:g})")
+        t_end, dt = fixed_grid(self.t_end, self.dt)
+        object.__setattr__(self, "t_end", t_end)
+        object.__setattr__(self, "dt", dt)
 
     @property
     def steps(self) -> int:

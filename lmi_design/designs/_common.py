@@ -5,9 +5,11 @@ from __future__ import annotations
 import math
 from typing import Any, Callable, Mapping, TypeVar
 
+from stability._checks import finite_number, prefixed
 from stability.errors import SpecError
 
-__all__ = ["check_keys", "largest_accepted", "prefixed", "matches", "is_number", "MATCH_TOLERANCE"]
+__all__ = ["check_keys", "largest_accepted", "prefixed", "matches", "is_number", "MATCH_TOLERANCE", "fixed_grid",
+           "STEP_TOLERANCE"]
 
 T = TypeVar("T")
 
@@ -20,12 +22,6 @@ def check_keys(config: Any, allowed: set[str], where: str) -> None:
     if unknown:
         raise SpecError(f"{where}.{unknown[0]}" if where else unknown[0],
                         f"unknown key; expected one of {', '.join(sorted(allowed))}")
-
-
-def prefixed(exc: SpecError, prefix: str) -> SpecError:
-    """The same error, of the same class, with its field under ``prefix`` (``rho`` → ``parameters.rho``)."""
-    message = str(exc)[len(exc.field) + 2:]
-    return type(exc)(f"{prefix}.{exc.field}", message)
 
 
 def largest_accepted(
@@ -90,3 +86,29 @@ def matches(stored: Any, recomputed: Any) -> bool:
     if isinstance(recomputed, float) and not isinstance(recomputed, bool):
         return is_number(stored) and math.isclose(stored, recomputed, rel_tol=MATCH_TOLERANCE, abs_tol=1e-12)
     return type(stored) is type(recomputed) and stored == recomputed
+
+
+#: ``t_end/dt`` must be an integer to this (float division of decimal inputs).
+STEP_TOLERANCE = 1e-9
+
+
+def fixed_grid(t_end: Any, dt: Any) -> tuple[float, float]:
+    """A ``[simulation]`` table's horizon and step: both ``> 0``, ``t_end/dt`` an integer (errors name the field).
+
+    Examples
+    --------
+    >>> fixed_grid(20, 0.001)
+    (20.0, 0.001)
+    >>> fixed_grid(150.0, 0.007)
+    Traceback (most recent call last):
+    ...
+    stability.errors.SpecError: simulation.dt: expected t_end/dt an integer (t_end = 150), got dt = 0.007 (t_end/dt = 21428.6)
+    """
+    t_end = finite_number(t_end, "simulation.t_end", low=0.0)
+    dt = finite_number(dt, "simulation.dt", low=0.0)
+    ratio = t_end / dt
+    if ratio < 1.0 - STEP_TOLERANCE or abs(ratio - round(ratio)) > STEP_TOLERANCE * max(1.0, ratio):
+        raise SpecError("simulation.dt", f"expected t_end/dt an integer (t_end = {t_end:g}), got dt = "
+                                         f"{dt:g} (t_end/dt = {ratio:g})")
+    return t_end, dt
+

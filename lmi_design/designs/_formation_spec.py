@@ -17,7 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-from lmi_design.designs._common import check_keys
+from lmi_design.designs._common import check_keys, fixed_grid
 from stability._checks import finite_number
 from stability.errors import GraphError, SpecError
 from stability.li2025_problem import LI2025_PROBLEM, LI2025_STRAIGHT_LINE, N_UGV, LiProblem
@@ -26,7 +26,6 @@ __all__ = ["FormationUavUgvSpec", "FormationSimulation", "gains_from_problem", "
 
 _SIMULATION_KEYS = ("t_end", "dt", "varpi")
 _PROBLEM_SECTIONS = ("graph", "leader", "uav", "ugv", "initial")
-_STEP_TOLERANCE = 1e-9  # t_end/dt must be an integer to this (float division of decimal inputs)
 
 
 @dataclass(frozen=True)
@@ -62,13 +61,10 @@ class FormationSimulation:
     varpi: float = 0.5
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "t_end", finite_number(self.t_end, "simulation.t_end", low=0.0))
-        object.__setattr__(self, "dt", finite_number(self.dt, "simulation.dt", low=0.0))
+        t_end, dt = fixed_grid(self.t_end, self.dt)
+        object.__setattr__(self, "t_end", t_end)
+        object.__setattr__(self, "dt", dt)
         object.__setattr__(self, "varpi", finite_number(self.varpi, "simulation.varpi", low=0.0, high=1.0))
-        ratio = self.t_end / self.dt
-        if ratio < 1.0 - _STEP_TOLERANCE or abs(ratio - round(ratio)) > _STEP_TOLERANCE * max(1.0, ratio):
-            raise SpecError("simulation.dt", f"expected t_end/dt an integer (t_end = {self.t_end:g}), got dt = "
-                                             f"{self.dt:g} (t_end/dt = {ratio:g})")
 
     @property
     def steps(self) -> int:
