@@ -2,7 +2,8 @@
 
 §5.1 (our readings; docs/reconstruction/li2025.md) with both UGV controllers, at four steps. Columns
 per controller: the time the x-axis formation error stays below 0.1 m, the final formation error,
-the smallest UGV distance, the deviation of the UGV positions from the finest step, and CPU seconds
+the smallest UGV distance, the deviation of the UGV positions from the finest step, the UAVs' final
+formation error and the deviation of their positions from the finest step, and CPU seconds
 per run (both controllers and the UAVs share one run). ``design-gains simulate`` uses 5 ms
 (docs/simulation.md).
 
@@ -39,16 +40,17 @@ def main() -> None:
         runs[dt] = (run, formation_metrics(run), time.process_time() - started)
     reference = runs[STEPS[-1]][0]
     header = (f"{'dt [s]':>8} {'controller':>10} {'t_x(0.1) [s]':>13} {'final |e| [m]':>14} {'min dist [m]':>13}"
-              f" {'Δpos vs finest [m]':>19} {'UAV final [m]':>14} {'CPU s':>7}")
+              f" {'Δpos vs finest [m]':>19} {'UAV final [m]':>14} {'UAV Δpos [m]':>13} {'CPU s':>7}")
     print(header)
     print("-" * len(header))
     for dt, (run, metrics, cpu) in runs.items():
+        uav_deviation = float(np.abs(run.uav_positions - reference.uav_positions).max())
         for name, m in metrics["ugv"].items():
             deviation = float(np.abs(run.ugv[name].positions - reference.ugv[name].positions).max())
             t_x = m["formation_convergence_time"]["0.1"]["x"]
             print(f"{dt:>8.0e} {name:>10} {t_x if t_x is not None else float('nan'):>13.2f}"
                   f" {m['final_formation_error']:>14.4f} {m['min_ugv_distance']:>13.3f} {deviation:>19.2e}"
-                  f" {metrics['uav']['uav_final_formation_error']:>14.3f} {cpu:>7.1f}")
+                  f" {metrics['uav']['uav_final_formation_error']:>14.3f} {uav_deviation:>13.2e} {cpu:>7.1f}")
 
 
 if __name__ == "__main__":

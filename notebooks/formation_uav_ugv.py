@@ -19,8 +19,9 @@
 # We check the hypotheses and certify only what follows from them: the estimator's settling times.
 # Then we run the closed loop with the paper's UGV controller and with the baseline of ref. [11], and
 # report three findings: Table 3's $K_2 = 6$ read as $g_2$ puts the manifold out of reach; the RPF
-# has no repulsive direction, so Table 1's printed UGV order ends in a collision; and with Table 2's
-# gains the UAVs' formation is very slow.
+# has no repulsive direction, so Table 1's printed UGV order ends in a collision; and the UAVs'
+# formation speed hangs on $\mu_4$, which Table 2 does not print ($\mu_4 \le 1$ stalls, our $\mu_4 = 2$
+# converges).
 # Readings of the garbled text (lost minus signs, fraction bars, the missing Figure 3):
 # docs/reconstruction/li2025.md.
 
@@ -44,10 +45,11 @@ from lmi_design.registry import example_text
 from sims.li2025_loop import simulate_formation
 from sims.li2025_metrics import PAPER_TIMES, formation_metrics
 from sims.li2025_plots import plot_top_view, plot_uav_errors, plot_ugv_distances, plot_ugv_errors
-from sims.li2025_uav import Estimator, local_errors
+from sims.li2025_uav import Estimator, formation_law, local_errors, pitch_profile, uav_kinematics
 from sims.li2025_ugv import UgvLaw
 from stability.li2025_bounds import estimator_settling_times
 from stability.li2025_problem import LI2025_PROBLEM, LI2025_TABLE1_ORDER, N_UAV, N_UGV, LiProblem
+from stability.sinusoids import SinusoidBank
 
 np.set_printoptions(precision=4, suppress=True)
 out = Path(tempfile.mkdtemp(prefix="formation_uav_ugv_"))
@@ -83,7 +85,8 @@ def agent(k):
 #
 # **The formation.** The UGVs' triangle $\Delta = (-4, -4), (4, -4), (0, 4)$ has its signs restored:
 # the printed "$[4, 4], [4, 4], [0, 4]$" would put two UGVs on one spot, against Assumption 4. The
-# UAVs' offsets are ours, a hexagon of radius 4 (§5 prints none).
+# UAVs' offsets are ours, a hexagon of radius 4, each UAV given the vertex nearest its start (§5
+# prints none).
 #
 # **Table 1's start** lost its minus signs as well. Its UAV rows repeat $[1, 3, 0]$ and $[2, 0, 0]$,
 # and we restore the signs that keep the six apart. Its three UGV rows, $(0, 1), (0, 9), (4, 1)$, are
@@ -465,70 +468,106 @@ display(Image(filename=str(plot_ugv_distances(run_t1, out / "distances_table1_or
 # So the printed order is not a start this law can handle, which is one more reason to read the UGV
 # rows in slot order.
 #
-# ## 7. Finding: the UAVs' formation with Table 2's gains is very slow
+# ## 7. Finding: the UAVs' formation speed hangs on $\mu_4$, which Table 2 does not print
 #
-# Theorem 2 gives only $\dot V_2 \le 0$ and convergence by LaSalle's principle, with no rate. The
-# run of §4 shows what that means with $\mu_1 = 18$, $\mu_2 = 0.2$, $\mu_3 = 1.5$ (Table 2) and our
-# $\mu_4 = 0.5$. Within a few seconds the along-track error $x_e$ and the heading error $\theta_e$ are
-# small, but the cross-track error $y_e$ stays. The only thing that removes it is the heading term of
-# (34). Once $\dot\theta_e \approx 0$, the heading settles where
+# Theorem 2 gives only $\dot V_2 \le 0$ and convergence by LaSalle's principle, with no rate. Within
+# a few seconds $\mu_1 = 18$ removes the along-track error $x_e$, and the heading error $\theta_e$
+# is small. What is left is the cross-track error $y_e$, and the only thing that removes it is the
+# heading term of (34). Once $\dot\theta_e \approx 0$, the heading settles where
 # $\mu_3\,\mathrm{sig}^{\mu_4}(\theta_e) = -\mu_2 \hat v\, y_e\,\mathrm{sinc}\,\theta_e/(1 + x_e^2 + y_e^2)$, i.e.
-# $|\theta_e^*| = \bigl(\mu_2\hat v|y_e|/(\mu_3(1 + x_e^2 + y_e^2))\bigr)^{1/\mu_4}$. The cross-track error
-# then moves at $\dot y_e = -w x_e + \hat v\sin\theta_e$, with both terms tiny.
+# $|\theta_e^*| = \bigl(\mu_2\hat v|y_e|/(\mu_3(1 + x_e^2 + y_e^2))\bigr)^{1/\mu_4}$, and the cross-track
+# error moves at $\dot y_e \approx \hat v\sin\theta_e^*$. With Table 2's small $\mu_2\hat v/\mu_3 = 0.067$
+# the exponent $1/\mu_4$ decides: for $\mu_4 < 1$ the drift is algebraic in $y_e$ (it stalls), at
+# $\mu_4 = 1$ exponential with rate $\mu_2\hat v^2/\mu_3 = 0.033$ 1/s near the slot (and much slower
+# far from it), and for $\mu_4 > 1$ the reduced dynamics $\dot y_e = -\hat v\sin\theta_e^*(y_e)$ reach
+# 0 in finite time. $\mu_4 > 1$ is also the only range in which the heading loop alone,
+# $\dot\theta_e = -\mu_3\,\mathrm{sig}^{\mu_4}(\theta_e)$, reaches $|\theta_e| \le 1$ within a time bounded
+# over all starts, $1/(\mu_3(\mu_4 - 1))$, which is what the paper's "fixed time" asks of it. So our
+# $\mu_4 = 2$.
+#
+# The run of §4 shows the start of that. To see it to the end, the six UAVs alone for 150 s (RK4,
+# 50 ms), with the estimator replaced by its output after $T_s$ (the exact leader; the estimator's
+# transient does not change the outcome, docs/reconstruction/li2025.md), for three values of $\mu_4$:
 
 # %%
 display(Image(filename=str(plot_uav_errors(run, out / "uav_errors.png", bound=T_s))))
-planar = run.uav_positions[..., :2] - run.leader[:, None, :2] - np.array(problem.uav_offsets)[None, :, :2]
-norm = np.linalg.norm(planar, axis=-1)                                            # (K, 6)
-errors = local_errors(run.uav_positions[..., :2], run.uav_headings, run.estimates[:, :N_UAV],
-                      np.array(problem.uav_offsets)[None])                        # x_e, y_e, θ_e
-xe, ye, te = errors[..., 0], errors[..., 1], errors[..., 2]
-v0 = problem.leader.speed
-balance = (uav_gains.mu2 * v0 * np.abs(ye) / (uav_gains.mu3 * (1 + xe ** 2 + ye ** 2))) ** (1 / uav_gains.mu4)
-k5, k10 = np.searchsorted(run.t, 5.0), np.searchsorted(run.t, 10.0)
-late = run.t >= 10.0
-ratio = np.abs(te[late]) / balance[late]
-rate = (norm[k10] - norm[-1]) / (run.t[-1] - run.t[k10])
-print(f"{'':6}{'‖error‖ 0 s':>12}{'5 s':>7}{'10 s':>7}{'60 s':>7}{'|x_e| 60 s':>12}{'θ_e 60 s':>11}{'θ_e*':>10}"
-      f"{'rate 10–60 s':>14}{'‖e‖/rate':>10}")
-for i in range(N_UAV):
-    print(f"UAV{i + 1:<3}{norm[0, i]:>12.2f}{norm[k5, i]:>7.2f}{norm[k10, i]:>7.2f}{norm[-1, i]:>7.2f}"
-          f"{abs(xe[-1, i]):>12.4f}{te[-1, i]:>11.2e}{balance[-1, i]:>10.2e}{rate[i]:>11.1e} m/s{norm[-1, i] / rate[i]:>8.0f} s")
-print(f"θ_e/θ_e* over [10, 60] s: {ratio.min():.3f} to {ratio.max():.3f}; "
-      f"UAV formation time (0.5 m): {metrics['uav']['uav_formation_convergence_time']['0.5']}")
-k_gain = uav_gains.mu2 * v0 / uav_gains.mu3                                     # μ2 v̂/μ3
-print(f"model (not simulated), μ4 = 0.5: drift v̂ θ_e* largest at |y_e| = 1, {v0 * (k_gain / 2) ** 2:.1e} m/s; near 0 "
-      f"ẏ_e ≈ −v̂ (μ2 v̂/μ3)² y_e², so from 1 m to 0.1 m {(1 / 0.1 - 1) / (v0 * k_gain ** 2):.0f} s; "
-      f"μ4 = 1: exponential at μ2 v̂²/μ3 = {k_gain * v0:.3f} 1/s")
-assert np.all(norm[-1] > 1.0) and np.all(norm[-1] > 0.98 * norm[k10])    # < 2 % progress in 50 s, every UAV > 1 m off
-assert np.all(norm[k5] < norm[0])                                         # the fast part is over by 5 s
-assert 0.97 < ratio.min() and ratio.max() < 1.03                           # the heading sits at the balance θ_e*
-assert np.abs(xe[late]).max() < 0.05 and np.abs(te[late]).max() < 1e-3 and np.all(np.abs(ye[-1]) > 1.0)
-assert np.all(norm[-1] / rate > 1000.0)
-assert metrics["uav"]["uav_formation_convergence_time"]["0.5"] is None
-assert 3500 < (1 / 0.1 - 1) / (v0 * k_gain ** 2) < 4500
+offsets_a = np.array(problem.uav_offsets)
+uav_at_60 = np.linalg.norm(run.uav_positions[-1, :, :2] - run.leader[-1, :2] - offsets_a[:, :2], axis=-1)
+print(f"§4's loop at {run.t[-1]:g} s: UAVs {uav_at_60} m from their slots")
+
+MU4_VALUES, DT_UAV, T_UAV = (0.5, 1.0, uav_gains.mu4), 0.05, 150.0
+leader = problem.leader
+disturbance = SinusoidBank(list(problem.uav_disturbance))
+
+
+def uav_rates(t, x):
+    """(ṗ, θ̇) of the six UAVs under (33)–(34), one batch row per μ4; x (len(MU4_VALUES), 6, 4)."""
+    reference = leader.state(t)[:3]
+    pitch = pitch_profile(t, uav_gains.pitch_amplitude, uav_gains.pitch_time)
+    rates = np.empty_like(x)
+    for k, mu4 in enumerate(MU4_VALUES):
+        errors_k = local_errors(x[k, :, :2], x[k, :, 3], reference, offsets_a)
+        v, w = formation_law(errors_k, leader.speed, leader.turn_rate, mu1=uav_gains.mu1, mu2=uav_gains.mu2,
+                             mu3=uav_gains.mu3, mu4=mu4)
+        rates[k, :, :3], rates[k, :, 3] = uav_kinematics(x[k, :, :3], x[k, :, 3], v + disturbance(t), w, pitch)
+    return rates
+
+
+x_uav = np.zeros((len(MU4_VALUES), N_UAV, 4))
+x_uav[..., :3], x_uav[..., 3] = problem.uav_positions, problem.uav_headings
+t_uav, dist_uav = [0.0], []
+
+
+def slot_distance(t, x):
+    return np.linalg.norm(x[..., :2] - leader.state(t)[:2] - offsets_a[:, :2], axis=-1)
+
+
+dist_uav.append(slot_distance(0.0, x_uav))
+for step in range(int(round(T_UAV / DT_UAV))):
+    t = step * DT_UAV
+    k1 = uav_rates(t, x_uav)
+    k2 = uav_rates(t + DT_UAV / 2, x_uav + DT_UAV / 2 * k1)
+    k3 = uav_rates(t + DT_UAV / 2, x_uav + DT_UAV / 2 * k2)
+    k4 = uav_rates(t + DT_UAV, x_uav + DT_UAV * k3)
+    x_uav = x_uav + DT_UAV / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    if (step + 1) % 4 == 0:
+        t_uav.append((step + 1) * DT_UAV)
+        dist_uav.append(slot_distance(t_uav[-1], x_uav))
+t_uav, dist_uav = np.array(t_uav), np.array(dist_uav)                      # (K,), (K, len(MU4_VALUES), 6)
+worst = dist_uav.max(axis=2)
+reached = {mu4: (float(t_uav[np.flatnonzero(worst[:, k] > 0.5)[-1] + 1]) if worst[-1, k] <= 0.5 else None)
+           for k, mu4 in enumerate(MU4_VALUES)}
+print(f"{'μ4':>5}{'UAV errors at 60 s [m]':>42}{'at 150 s [m]':>42}{'all within 0.5 m from':>24}")
+k60 = np.searchsorted(t_uav, 60.0)
+for k, mu4 in enumerate(MU4_VALUES):
+    print(f"{mu4:>5g}{np.array2string(dist_uav[k60, k], precision=2):>42}"
+          f"{np.array2string(dist_uav[-1, k], precision=3):>42}{shown(reached[mu4]):>22} s")
+figure, ax = plt.subplots(figsize=(7.5, 3.6), layout="constrained")
+for k, mu4 in enumerate(MU4_VALUES):
+    ax.semilogy(t_uav, worst[:, k], label=f"μ4 = {mu4:g}")
+ax.axhline(0.5, color="grey", lw=0.6, ls="--")
+ax.set(xlabel="t [s]", ylabel="max_i ‖p_i − x0 − σ_i‖ [m]", title="UAVs alone, exact leader, Table 2's μ1–μ3")
+ax.legend(fontsize=8)
+show(figure, "uav_mu4.png")
+assert uav_gains.mu4 == 2.0
+assert np.all(dist_uav[-1, 0] > 0.5) and np.all(dist_uav[-1, 1] > 0.5)      # μ4 ≤ 1: still metres off at 150 s
+assert np.all(dist_uav[-1, 2] < 0.1) and reached[2.0] is not None and 60.0 < reached[2.0] < 100.0
+assert np.all(uav_at_60 < dist_uav[0, 2])                                    # the loop's UAVs are on their way
 
 # %% [markdown]
-# In the first seconds the UAVs remove most of their along-track error, and then they stall. Between
-# 10 s and 60 s every UAV's distance to its slot shrinks by less than 2 %, and every UAV is still
-# 1.6–8.5 m off at 60 s. The measured heading error is the balance value $\theta_e^*$ to within 3 %:
-# $6\cdot10^{-5}$ to $9\cdot10^{-4}$ rad. The cross-track drift is therefore $2$–$5\cdot10^{-4}$ m/s.
-# At that rate the remaining error needs thousands of seconds. This is a linear extrapolation, not a
-# bound.
-#
-# Nor does the approach become fast near the slot. $\mu_2\hat v/\mu_3 = 0.067$ is small, and our
-# $\mu_4 = 0.5$ squares it. The drift $\hat v\theta_e^*$ is largest at $|y_e| = 1$, at $5.6\cdot10^{-4}$ m/s,
-# and below that $\theta_e^* \propto y_e^2$. The last metre is algebraic rather than exponential: from
-# 1 m to 0.1 m alone takes about 4000 s. With $\mu_4 = 1$ it would be exponential with rate
-# $\mu_2\hat v^2/\mu_3 = 0.033$ 1/s, still a 30 s time constant. Both are formulas, not runs. The
-# paper's text says the UAVs "rapidly overcame the initial errors" (its figures are not in the text).
-# With the printed $\mu_2$ and any $\mu_4 \le 1$, though, the law corrects cross-track errors slowly,
-# and Theorem 2 promises no more.
+# With $\mu_4 \le 1$ the UAVs are still metres from their slots after 150 s: the log term of $V_2$
+# weakens the heading correction while $y_e$ is large, and $1/\mu_4 \ge 1$ makes it vanish near the
+# slot at least linearly. With $\mu_4 = 2$ every UAV is within 0.5 m by about 76 s and within 4 cm at
+# 150 s. The residual is a slowly damped cross-track oscillation: near $\theta_e = 0$ the damping
+# $\mu_3|\theta_e|^{\mu_4}$ vanishes faster than the coupling $\mu_2\hat v y_e$. None of this is a bound:
+# Theorem 2 gives none, and the certificate states none for the UAVs. Which $\mu_4$ the paper used
+# we cannot tell; the text says the UAVs "rapidly overcame the initial errors" (its figures are not in
+# the text), which no $\mu_4 \le 1$ gives with the printed $\mu_1$–$\mu_3$ from this start.
 #
 # ## 8. What is guaranteed, and what is only measured
 #
 # **Guaranteed** (certificate, verified): every hypothesis the paper states holds for §5.1 with our
-# readings and choices (graph, leader, UAV offsets, $m = 2$, $\mu_4 = 0.5$, $g_2 = 1$, $\bar u = 5$,
+# readings and choices (graph, leader, UAV offsets, $m = 2$, $\mu_4 = 2$, $g_2 = 1$, $\bar u = 5$,
 # $\mu_g$, $\delta$, $\varpi$). Every follower's estimate of the leader's $x, y, \theta$ is exact by
 # $T_x, T_y, T_\theta = 2.57, 3.14, 1.93$ s, so by $T_s = 3.1416$ s, from any start. Nothing else is
 # stated. The UAVs' tracking is asymptotic (Theorem 2). Theorem 3's time is not a bound: 14.34 s by
@@ -542,15 +581,18 @@ assert 3500 < (1 / 0.1 - 1) / (v0 * k_gain ** 2) < 4500
 #   0.1 m off on $y$, with a residual of 0.02 m. The baseline has not converged by 60 s (residual
 #   1.5 m). No pair comes within 3.9 m ($R_{in} = 3$), and nothing saturates. The paper reports
 #   72–80 s against 95–120 s, over a longer horizon and with its own graph and leader.
-# - The UAVs: after the first seconds, less than 2 % progress in 50 s, and still 1.6–8.5 m from
-#   their slots at 60 s.
+# - The UAVs: in the 60 s loop, on their way (under 2 m from their slots at 60 s). Alone with the
+#   exact leader for 150 s: within 0.5 m by about 76 s and 4 cm at the end with $\mu_4 = 2$; still
+#   metres off with $\mu_4 \le 1$.
 #
 # **Findings:**
 # - Table 3's $K_2 = 6$ as $g_2$ puts $s = 0$ out of reach from the start (16.8 and 23.2 > $K_1 = 8$).
 #   The controller then saturates at nearly every record.
 # - The RPF is only a gain on $\mathrm{sig}^{\mu_1}(e_1)$. From Table 1's printed UGV order, both
 #   controllers drive UGVs 2 and 3 into each other, and the RPF speeds that up.
-# - With Table 2's $\mu_2 = 0.2$ the UAVs' cross-track error is corrected at about $10^{-4}$ m/s.
+# - With Table 2's $\mu_1$–$\mu_3$ the UAVs' cross-track error is corrected only through
+#   $\theta_e^* \propto |y_e|^{1/\mu_4}$: $\mu_4 \le 1$ stalls, $\mu_4 > 1$ converges. $\mu_4$ is not
+#   printed.
 
 # %%
 elapsed = time.perf_counter() - start

@@ -124,7 +124,10 @@ class UavGains(_Table):
     mu1: float = 18.0
     mu2: float = 0.2
     mu3: float = 1.5
-    mu4: float = 0.5
+    # ours (Table 2 has no μ4): μ4 > 1 is the only range in which the heading loop alone reaches
+    # |θ_e| ≤ 1 in a time bounded over all starts, and the cross-track error's reduced dynamics
+    # ẏ_e = −v̂ sin θ_e*(y_e), θ_e* ∝ |y_e|^{1/μ4}, converge in finite time (docs/reconstruction/li2025.md)
+    mu4: float = 2.0
     pitch_amplitude: float = 0.3
     pitch_time: float = 20.0
 
@@ -237,8 +240,9 @@ def _sinusoid_matrix(value: Any, name: str, shape: tuple[int, int]) -> tuple:
     return tuple(rows)
 
 
-def _hexagon(radius: float) -> tuple:
-    return tuple((radius * math.cos(k * math.pi / 3), radius * math.sin(k * math.pi / 3), 0.0) for k in range(N_UAV))
+def _hexagon(radius: float, slots: tuple[int, ...]) -> tuple:
+    """UAV ``i`` takes the hexagon's vertex at angle ``slots[i]·60°``."""
+    return tuple((radius * math.cos(k * math.pi / 3), radius * math.sin(k * math.pi / 3), 0.0) for k in slots)
 
 
 def _default_adjacency() -> tuple:
@@ -275,7 +279,7 @@ class LiProblem:
     leader : LeaderMotion
     uav : UavGains
     uav_offsets : 6×3
-        ``σ_i = (σx, σy, σθ)`` of (12) (ours: a hexagon of radius 4, §5 prints none).
+        ``σ_i = (σx, σy, σθ)`` of (12) (ours: a hexagon of radius 4, each UAV given the vertex nearest its start; §5 prints none).
     uav_disturbance : 6 SinusoidSum
         Added to each UAV's speed (§5: ``d_2 = 0.1 cos(0.1t)``, ``d_4 = 0.5 sin(0.1t)``).
     ugv : UgvGains
@@ -457,7 +461,9 @@ def _connected(a: np.ndarray) -> bool:
 _DEFAULTS = LiProblem.__new__(LiProblem)
 for _name, _value in {
     "adjacency": _default_adjacency(), "pinning": (1.0, 0, 0, 0, 0, 0, 1.0, 0, 0),
-    "leader": LeaderMotion(), "uav": UavGains(), "uav_offsets": _hexagon(4.0), "uav_disturbance": _UAV_DISTURBANCE,
+    "leader": LeaderMotion(), "uav": UavGains(),
+    # each UAV takes the vertex nearest its Table 1 start (the minimum total-distance assignment)
+    "uav_offsets": _hexagon(4.0, (1, 2, 0, 5, 4, 3)), "uav_disturbance": _UAV_DISTURBANCE,
     "ugv": UgvGains(), "ugv_offsets": ((-4.0, -4.0), (4.0, -4.0), (0.0, 4.0)), "ugv_disturbance": _UGV_DISTURBANCE,
     # Table 1 with the signs that keep the six UAVs apart (the printed rows repeat [1, 3, 0] and [2, 0, 0])
     "uav_positions": ((1.0, 3.0, 0.0), (-1.0, 3.0, 0.0), (2.0, 0.0, 0.0), (1.0, -3.0, 0.0), (-1.0, -3.0, 0.0),

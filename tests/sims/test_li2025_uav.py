@@ -232,6 +232,49 @@ def test_v2_decreases_along_the_closed_loop_as_54_says():
     np.testing.assert_allclose((v2[2:] - v2[:-2]) / (2 * dt), predicted, atol=1e-4, rtol=1e-3)
 
 
+def _cross_track_run(mu4, y0, t_end, dt=0.01):
+    """The closed error dynamics (30)–(32) under (33)–(34), straight reference (ŵ = 0), from (0, y0, 0)."""
+    g = UavGains()
+
+    def f(t, e):
+        v, w = uav.formation_law(e[None], 0.5, 0.0, mu1=g.mu1, mu2=g.mu2, mu3=g.mu3, mu4=mu4)
+        xe, ye, te = e
+        return np.array([w[0] * ye + v[0] - 0.5 * math.cos(te), -w[0] * xe + 0.5 * math.sin(te), w[0]])
+
+    e, out = np.array([0.0, y0, 0.0]), {}
+    for n in range(int(round(t_end / dt))):
+        e = rk4(f, n * dt, e, dt)
+        out[round((n + 1) * dt, 6)] = e.copy()
+    return out
+
+
+def test_cross_track_error_follows_the_heading_balance_model():
+    # docs/reconstruction/li2025.md, finding 3: once x_e ≈ 0 and θ̇_e ≈ 0 the heading sits at
+    # θ_e* = (μ2 v̂|y_e|/(μ3(1 + y_e²)))^{1/μ4} and ẏ_e = −v̂ sin θ_e*. The reference is that 1-D model
+    # integrated on its own; at μ4 = 1 it must track the full 3-state error dynamics.
+    g = UavGains()
+
+    def reduced(t, y):
+        balance = (g.mu2 * 0.5 * abs(y[0]) / (g.mu3 * (1 + y[0] ** 2)))
+        return np.array([-0.5 * math.sin(balance) * math.copysign(1.0, y[0])])
+
+    full = _cross_track_run(1.0, 1.0, 100.0)
+    y = np.array([1.0])
+    for n in range(10000):
+        y = rk4(reduced, n * 0.01, y, 0.01)
+        if (n + 1) % 2000 == 0:
+            assert full[round((n + 1) * 0.01, 6)][1] == pytest.approx(y[0], rel=0.04)
+    assert 0.04 < full[100.0][1] < 0.08  # exponential: about e^{-0.033 t}, not finite-time
+
+
+def test_mu4_above_one_removes_a_cross_track_error_that_mu4_one_keeps():
+    # The finding that sets our μ4 = 2: from a pure 5 m cross-track error, Table 2's μ1–μ3 with μ4 = 1
+    # leave 4.3 m after 100 s; with μ4 = 2 the error is below 0.1 m by then.
+    slow, fast = _cross_track_run(1.0, 5.0, 100.0, dt=0.02), _cross_track_run(2.0, 5.0, 100.0, dt=0.02)
+    assert slow[100.0][1] > 4.0
+    assert abs(fast[100.0][1]) < 0.1 and abs(fast[100.0][0]) < 1e-3 and abs(fast[100.0][2]) < 0.1
+
+
 def test_pitch_profile_and_lyapunov_v2_values():
     np.testing.assert_allclose(uav.pitch_profile([0.0, 10.0, 1e3], 0.3, 10.0), [0.3, 0.3 / math.e, 0.0], atol=1e-15)
     assert uav.lyapunov_v2(np.zeros((2, 6, 3)), 0.2).shape == (2, 6)
