@@ -61,6 +61,20 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--t-end", type=float, default=None, metavar="T",
                           help="horizon in seconds (default: the design's; bipartite-switching: 3 dwell intervals)")
     simulate.add_argument("--json", action="store_true")
+    sweep = commands.add_parser("sweep", help="run a campaign (grid and/or Monte Carlo draws) on Dask")
+    sweep.add_argument("campaign", metavar="CAMPAIGN.toml")
+    sweep.add_argument("--out", default=None, metavar="DIR", help="output folder (default: <campaign>-results/)")
+    sweep.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="an existing Dask scheduler, e.g. tcp://host:8786 (default: a local cluster)")
+    sweep.add_argument("--workers", type=int, default=None, metavar="N",
+                       help="worker processes of the local cluster (default: the machine's cores)")
+    sweep.add_argument("--resume", action="store_true", help="continue DIR's table, skipping the points done")
+    sweep.add_argument("--limit", type=int, default=None, metavar="N", help="run only the first N points")
+    sweep.add_argument("--format", choices=("csv", "parquet"), default="csv",
+                       help="parquet also writes DIR/results.parquet (needs pyarrow)")
+    sweep.add_argument("--no-plots", action="store_true", help="skip the plots")
+    sweep.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+    sweep.add_argument("--json", action="store_true", help="machine-readable summary on stdout")
     for name in design_names():
         entry = get_design(name)
         sub = commands.add_parser(name, help=entry.summary)
@@ -295,6 +309,33 @@ def _run_simulate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _run_sweep(args: argparse.Namespace) -> int:
+    from lmi_design.campaign import ProgressBar, load_campaign, run_campaign
+    from lmi_design.campaign.report import plot_campaign, summarise
+
+    spec = load_campaign(args.campaign)
+    out = Path(args.out or f"{Path(args.campaign).with_suffix('')}-results")
+    bar = None if args.quiet or args.json else ProgressBar()
+    run = run_campaign(spec, out, scheduler=args.scheduler, workers=args.workers, resume=args.resume,
+                       limit=args.limit, fmt=args.format, progress=bar)
+    from lmi_design.campaign.store import ResultStore
+
+    rows = ResultStore.read_rows(run.folder)
+    plots = [] if args.no_plots else plot_campaign(spec, rows, run.folder / "plots")
+    text = summarise(spec, rows, wall_s=run.wall_s, ran=run.ran, scheduler=run.scheduler, workers=run.workers)
+    text += f"\n  table: {run.table}" + "".join(f"\n  plot: {p}" for p in plots)
+    payload = {"campaign": spec.name, "design": spec.design, "table": str(run.table), "total": run.total,
+               "skipped": run.skipped, "ran": run.ran, "counts": run.counts, "checks": run.checks,
+               "wall_s": run.wall_s, "scheduler": run.scheduler, "workers": run.workers,
+               "plots": [str(p) for p in plots]}
+    _emit(args, payload, text)
+    if run.violations:
+        print(f"design-gains: FINDING: a stated bound was violated in {run.violations} rows (see the summary)",
+              file=sys.stderr)
+        return EXIT_NOT_CERTIFIED
+    return EXIT_OK
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``design-gains``; returns the exit code."""
     try:
@@ -322,6 +363,8 @@ def _main(argv: Sequence[str] | None) -> int:
             return _run_verify(args)
         if args.command == "simulate":
             return _run_simulate(args)
+        if args.command == "sweep":
+            return _run_sweep(args)
         return _run_design(args)
     except (SpecError, GraphError, MatrixValidationError, CertificateError, _BadInput) as exc:
         print(f"design-gains: error: {exc}", file=sys.stderr)

@@ -1,0 +1,71 @@
+"""Progress of a campaign: points done / failed / remaining, the rate and an ETA, as one line.
+
+Examples
+--------
+>>> state = Progress(total=100, skipped=10, done=30, failed=2, elapsed=12.0)
+>>> state.line()
+'[############------------------] 40/100  ok 28  failed 2  remaining 60  2.50 pts/s  ETA 24 s'
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from typing import TextIO
+
+__all__ = ["Progress", "ProgressBar"]
+
+
+@dataclass(frozen=True)
+class Progress:
+    """A snapshot: ``done`` counts this run's finished points, ``failed`` those among them whose
+    status is not ``ok`` (infeasible, invalid, diverged, failed, lost), ``skipped`` the points a
+    resume found already in the table."""
+
+    total: int
+    skipped: int
+    done: int
+    failed: int
+    elapsed: float
+
+    @property
+    def remaining(self) -> int:
+        """Points neither in the table before nor finished now."""
+        return max(self.total - self.skipped - self.done, 0)
+
+    @property
+    def rate(self) -> float:
+        """This run's points per second (0 before the first one)."""
+        return self.done / self.elapsed if self.elapsed > 0 and self.done else 0.0
+
+    @property
+    def eta(self) -> float | None:
+        """Seconds left at the current rate (None before the first point)."""
+        return self.remaining / self.rate if self.rate > 0 else None
+
+    def line(self, width: int = 30) -> str:
+        """The progress bar and its numbers."""
+        finished = self.skipped + self.done
+        filled = int(width * finished / self.total) if self.total else width
+        eta = "?" if self.eta is None else f"{self.eta:.0f} s"
+        return (f"[{'#' * filled}{'-' * (width - filled)}] {finished}/{self.total}  ok {self.done - self.failed}  "
+                f"failed {self.failed}  remaining {self.remaining}  {self.rate:.2f} pts/s  ETA {eta}")
+
+
+class ProgressBar:
+    """Writes :class:`Progress` lines to a stream: in place on a terminal, else at most every ``every`` s."""
+
+    def __init__(self, stream: TextIO | None = None, *, every: float = 5.0) -> None:
+        self.stream = stream if stream is not None else sys.stderr
+        self.every = every
+        self._last = -float("inf")
+        self._tty = bool(getattr(self.stream, "isatty", lambda: False)())
+
+    def __call__(self, state: Progress) -> None:
+        final = state.remaining == 0
+        if self._tty:
+            self.stream.write("\r" + state.line() + ("\n" if final else ""))
+        elif final or state.elapsed - self._last >= self.every:
+            self.stream.write(state.line() + "\n")
+            self._last = state.elapsed
+        self.stream.flush()

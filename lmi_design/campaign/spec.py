@@ -1,0 +1,391 @@
+"""A campaign as data: which design, which base config, which axes, what to run at each point.
+
+A campaign file is TOML::
+
+    [campaign]
+    name = "zhou2025-delay-uncertainty"
+    design = "containment-delay"        # a registered design (design-gains list)
+    example = "zhou2025"                # its embedded example as the base; or base = "my.toml"
+    run = "design"                      # "design" (+ verify) | "simulate" | "both" (design, verify, simulate)
+    seed = 2026                         # the random draws' seed
+    outputs = ["bounds.decay"]          # dotted names given their own column (optional)
+    design_once = false                 # true: design the base once; each point re-verifies those
+                                        # gains on its own config, then simulates (Monte Carlo)
+
+    [[grid]]                            # the grid: the product of the axes, the last one fastest
+    key = "delays.tau2"
+    values = [0.1, 0.2, 0.3]            # or range = [start, stop, num] (numpy.linspace)
+    mode = "set"                        # "set" | "scale" (times the base value) | "add"
+
+    [random]                            # random draws at every grid point (optional)
+    draws = 1000
+    [[random.vary]]
+    key = "simulation.x0"
+    distribution = "uniform"            # uniform (low, high) | normal (mean, std)
+    low = -1.0                          #   | drop_rows (p) | drop_entries (p, symmetric)
+    high = 1.0
+    mode = "add"
+
+    [[check]]                           # a stated bound each point must respect (optional)
+    name = "settling"
+    measured = "metrics.settling_time"
+    bound = "bounds.t_max"
+    relation = "<="
+
+    [simulate]                          # keyword options of the design's simulate_certificate
+    t_end = 10.0
+
+Keys are dotted paths into the design's config table; a grid or random key must exist in the base
+config (a typo is an error, not a silent new key).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from lmi_design.registry import design_names, example_text, get_design
+from stability.errors import SpecError
+
+__all__ = ["GridAxis", "RandomVary", "BoundCheck", "CampaignSpec", "load_campaign", "RUN_MODES", "MODES",
+           "DISTRIBUTIONS", "RELATIONS"]
+
+RUN_MODES = ("design", "simulate", "both")
+MODES = ("set", "scale", "add")
+DISTRIBUTIONS = ("uniform", "normal", "drop_rows", "drop_entries")
+RELATIONS = ("<=", "<", ">=", ">")
+_SECTIONS = {"campaign", "grid", "random", "check", "simulate"}
+_CAMPAIGN_KEYS = {"name", "design", "example", "base", "run", "seed", "solver", "outputs", "design_once"}
+
+
+def _number(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(float(value)):
+        raise SpecError(name, f"expected a finite number, got {value!r}")
+    return float(value)
+
+
+def _text(value: Any, name: str, choices: tuple[str, ...] | None = None) -> str:
+    if not isinstance(value, str) or not value:
+        raise SpecError(name, f"expected a non-empty string, got {value!r}")
+    if choices is not None and value not in choices:
+        raise SpecError(name, f"expected one of {', '.join(choices)}, got {value!r}")
+    return value
+
+
+def _unknown(table: Mapping[str, Any], allowed: set[str], where: str) -> None:
+    extra = sorted(set(table) - allowed)
+    if extra:
+        raise SpecError(f"{where}.{extra[0]}", f"unknown key; expected one of {', '.join(sorted(allowed))}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class GridAxis:
+    """One grid axis: ``key`` takes each of ``values`` (``mode`` says how it meets the base value).
+
+    Examples
+    --------
+    >>> GridAxis.from_dict({"key": "delays.tau2", "range": [0.1, 0.3, 3]}, 0).values
+    (0.1, 0.2, 0.3)
+    """
+
+    key: str
+    values: tuple
+    mode: str = "set"
+
+    def __post_init__(self) -> None:
+        _text(self.key, "grid.key")
+        _text(self.mode, f"grid[{self.key}].mode", MODES)
+        if not isinstance(self.values, tuple) or not self.values:
+            raise SpecError(f"grid[{self.key}].values", f"expected a non-empty list, got {self.values!r}")
+        if self.mode != "set":
+            for value in self.values:
+                _number(value, f"grid[{self.key}].values")
+
+    @classmethod
+    def from_dict(cls, table: Any, index: int) -> GridAxis:
+        """From one ``[[grid]]`` table (``index`` names it in errors)."""
+        where = f"grid[{index}]"
+        if not isinstance(table, Mapping):
+            raise SpecError(where, f"expected a table, got {table!r}")
+        _unknown(table, {"key", "values", "range", "mode"}, where)
+        if ("values" in table) == ("range" in table):
+            raise SpecError(where, "expected exactly one of values = [...] or range = [start, stop, num]")
+        if "range" in table:
+            spread = table["range"]
+            if not isinstance(spread, list) or len(spread) != 3:
+                raise SpecError(f"{where}.range", f"expected [start, stop, num], got {spread!r}")
+            start, stop = _number(spread[0], f"{where}.range[0]"), _number(spread[1], f"{where}.range[1]")
+            num = spread[2]
+            if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+                raise SpecError(f"{where}.range[2]", f"expected an integer num >= 1, got {num!r}")
+            step = (stop - start) / (num - 1) if num > 1 else 0.0
+            # round away the binary noise of start + k·step so that 0.1 + 1·0.1 prints as 0.2
+            values = tuple(float(f"{start + k * step:.12g}") for k in range(num))
+        else:
+            if not isinstance(table["values"], list):
+                raise SpecError(f"{where}.values", f"expected a list, got {table['values']!r}")
+            values = tuple(table["values"])
+        return cls(key=_text(table.get("key"), f"{where}.key"), values=values, mode=table.get("mode", "set"))
+
+
+@dataclass(frozen=True, kw_only=True)
+class RandomVary:
+    """One random input: ``key`` drawn from ``distribution`` with ``params`` at every draw.
+
+    ``uniform`` (``low``, ``high``) and ``normal`` (``mean``, ``std``) draw a value of the base
+    value's shape; ``drop_rows`` removes each row of a list (an edge list) with probability ``p``;
+    ``drop_entries`` zeroes each nonzero off-diagonal entry of a matrix with probability ``p``
+    (``symmetric = true`` drops ``(i, j)`` and ``(j, i)`` together).
+
+    Examples
+    --------
+    >>> RandomVary.from_dict({"key": "x0", "distribution": "normal", "std": 0.1}, 0).params
+    (('mean', 0.0), ('std', 0.1))
+    """
+
+    key: str
+    distribution: str
+    params: tuple = ()
+    mode: str = "set"
+
+    _PARAMS = {"uniform": {"low": 0.0, "high": 1.0}, "normal": {"mean": 0.0, "std": 1.0},
+               "drop_rows": {"p": 0.1}, "drop_entries": {"p": 0.1, "symmetric": False}}
+
+    def __post_init__(self) -> None:
+        _text(self.key, "random.vary.key")
+        _text(self.distribution, f"random.vary[{self.key}].distribution", DISTRIBUTIONS)
+        _text(self.mode, f"random.vary[{self.key}].mode", MODES)
+        p = dict(self.params)
+        where = f"random.vary[{self.key}]"
+        if self.distribution == "uniform" and not p["low"] < p["high"]:
+            raise SpecError(f"{where}.high", f"expected low < high, got low = {p['low']:g}, high = {p['high']:g}")
+        if self.distribution == "normal" and not p["std"] >= 0.0:
+            raise SpecError(f"{where}.std", f"expected std >= 0, got {p['std']:g}")
+        if self.distribution.startswith("drop"):
+            if not 0.0 <= p["p"] <= 1.0:
+                raise SpecError(f"{where}.p", f"expected a probability in [0, 1], got {p['p']:g}")
+            if self.mode != "set":
+                raise SpecError(f"{where}.mode", f"expected 'set' for {self.distribution}, got {self.mode!r}")
+
+    @property
+    def param(self) -> dict[str, Any]:
+        """The distribution's parameters as a dict."""
+        return dict(self.params)
+
+    @classmethod
+    def from_dict(cls, table: Any, index: int) -> RandomVary:
+        """From one ``[[random.vary]]`` table."""
+        where = f"random.vary[{index}]"
+        if not isinstance(table, Mapping):
+            raise SpecError(where, f"expected a table, got {table!r}")
+        distribution = _text(table.get("distribution"), f"{where}.distribution", DISTRIBUTIONS)
+        defaults = cls._PARAMS[distribution]
+        _unknown(table, {"key", "distribution", "mode", *defaults}, where)
+        params = []
+        for name, default in defaults.items():
+            value = table.get(name, default)
+            if isinstance(default, bool):
+                if not isinstance(value, bool):
+                    raise SpecError(f"{where}.{name}", f"expected true or false, got {value!r}")
+            else:
+                value = _number(value, f"{where}.{name}")
+            params.append((name, value))
+        return cls(key=_text(table.get("key"), f"{where}.key"), distribution=distribution, params=tuple(params),
+                   mode=table.get("mode", "set"))
+
+
+@dataclass(frozen=True, kw_only=True)
+class BoundCheck:
+    """``measured relation bound`` at every point, both dotted names into ``bounds.*``/``metrics.*``.
+
+    ``bound`` may also be a number. A point where either side is missing records ``"missing"``.
+
+    Examples
+    --------
+    >>> BoundCheck(name="T", measured="metrics.t", bound="bounds.t_max").holds(1.0, 2.0)
+    True
+    """
+
+    name: str
+    measured: str
+    bound: str | float
+    relation: str = "<="
+
+    def __post_init__(self) -> None:
+        _text(self.name, "check.name")
+        _text(self.measured, f"check[{self.name}].measured")
+        if not isinstance(self.bound, str):
+            object.__setattr__(self, "bound", _number(self.bound, f"check[{self.name}].bound"))
+        _text(self.relation, f"check[{self.name}].relation", RELATIONS)
+
+    def holds(self, measured: float, bound: float) -> bool:
+        """Whether ``measured relation bound``."""
+        return {"<=": measured <= bound, "<": measured < bound, ">=": measured >= bound,
+                ">": measured > bound}[self.relation]
+
+
+@dataclass(frozen=True, kw_only=True)
+class CampaignSpec:
+    """A whole campaign (module doc for the file format).
+
+    ``base`` is the design's config table the axes vary; ``simulate`` the keyword options of the
+    design's ``simulate_certificate`` (checked against its signature when the campaign runs).
+    ``design_once``: the base config is designed once and every point keeps those gains; its
+    certificate is the base one with the point's problem, re-verified from scratch (so a point whose
+    varied keys the gains do not cover is ``not_verified``, never simulated as if certified).
+
+    Examples
+    --------
+    >>> spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability", "run": "design"},
+    ...                                "grid": [{"key": "system.h", "values": [1.0, 2.0]}]})
+    >>> spec.n_points, spec.grid[0].key
+    (2, 'system.h')
+    """
+
+    name: str
+    design: str
+    base: dict = field(repr=False)
+    run: str = "design"
+    seed: int = 0
+    solver: str | None = None
+    outputs: tuple[str, ...] = ()
+    design_once: bool = False
+    grid: tuple[GridAxis, ...] = ()
+    draws: int = 0
+    vary: tuple[RandomVary, ...] = ()
+    checks: tuple[BoundCheck, ...] = ()
+    simulate: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        _text(self.design, "campaign.design", design_names())
+        _text(self.run, "campaign.run", RUN_MODES)
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise SpecError("campaign.seed", f"expected an integer >= 0, got {self.seed!r}")
+        if isinstance(self.draws, bool) or not isinstance(self.draws, int) or self.draws < 0:
+            raise SpecError("random.draws", f"expected an integer >= 0, got {self.draws!r}")
+        if not isinstance(self.design_once, bool):
+            raise SpecError("campaign.design_once", f"expected true or false, got {self.design_once!r}")
+        if self.design_once and self.run == "design":
+            raise SpecError("campaign.design_once", "expected run = 'simulate' or 'both' (design once, then "
+                                                    "verify and simulate each point), got run = 'design'")
+        if self.vary and self.draws == 0:
+            raise SpecError("random.draws", "expected draws >= 1 with [[random.vary]] entries, got 0")
+        keys = [axis.key for axis in self.grid] + [v.key for v in self.vary]
+        repeated = sorted({k for k in keys if keys.count(k) > 1})
+        if repeated:
+            raise SpecError(f"grid/random key {repeated[0]!r}", "varied twice; each key may appear once")
+        names = [c.name for c in self.checks]
+        if len(set(names)) != len(names):
+            raise SpecError("check.name", f"expected distinct names, got {names}")
+        if self.run == "design" and (self.simulate or any(_side(c.measured) == "metrics" for c in self.checks)):
+            raise SpecError("campaign.run", "expected 'simulate' or 'both' with [simulate] options or checks "
+                                            "on metrics.*, got 'design'")
+        for name in (*self.outputs, *(c.measured for c in self.checks),
+                     *(c.bound for c in self.checks if isinstance(c.bound, str))):
+            if _side(name) not in ("bounds", "metrics", "gains"):
+                raise SpecError(f"output {name!r}", "expected a name starting bounds., metrics. or gains.")
+        from lmi_design.campaign.points import check_keys  # the override rules live with the points
+        check_keys(self)
+
+    @property
+    def n_grid(self) -> int:
+        """Number of grid points (1 without a grid)."""
+        return math.prod(len(axis.values) for axis in self.grid)
+
+    @property
+    def n_points(self) -> int:
+        """Number of points: grid points times draws (each at least 1)."""
+        return self.n_grid * max(self.draws, 1)
+
+    @classmethod
+    def from_dict(cls, table: Mapping[str, Any], *, folder: Path | None = None) -> CampaignSpec:
+        """From a parsed campaign file; ``folder`` resolves a relative ``base`` path."""
+        if not isinstance(table, Mapping):
+            raise SpecError("campaign file", f"expected a table, got {type(table).__name__}")
+        _unknown(table, _SECTIONS, "(top level)")
+        head = table.get("campaign")
+        if not isinstance(head, Mapping):
+            raise SpecError("campaign", "expected a [campaign] table with at least design = \"...\"")
+        _unknown(head, _CAMPAIGN_KEYS, "campaign")
+        design = _text(head.get("design"), "campaign.design", design_names())
+        base = _base_config(design, head, folder)
+        grid = table.get("grid", [])
+        if not isinstance(grid, list):
+            raise SpecError("grid", f"expected [[grid]] tables, got {grid!r}")
+        random = table.get("random", {})
+        if not isinstance(random, Mapping):
+            raise SpecError("random", f"expected a [random] table, got {random!r}")
+        _unknown(random, {"draws", "vary"}, "random")
+        vary = random.get("vary", [])
+        if not isinstance(vary, list):
+            raise SpecError("random.vary", f"expected [[random.vary]] tables, got {vary!r}")
+        checks = table.get("check", [])
+        if not isinstance(checks, list):
+            raise SpecError("check", f"expected [[check]] tables, got {checks!r}")
+        for k, c in enumerate(checks):
+            if not isinstance(c, Mapping):
+                raise SpecError(f"check[{k}]", f"expected a table, got {c!r}")
+            _unknown(c, {"name", "measured", "bound", "relation"}, f"check[{k}]")
+        simulate = table.get("simulate", {})
+        if not isinstance(simulate, Mapping):
+            raise SpecError("simulate", f"expected a [simulate] table, got {simulate!r}")
+        outputs = head.get("outputs", [])
+        if not isinstance(outputs, list) or not all(isinstance(o, str) for o in outputs):
+            raise SpecError("campaign.outputs", f"expected a list of dotted names, got {outputs!r}")
+        return cls(name=_text(head.get("name", design), "campaign.name"), design=design, base=base,
+                   run=head.get("run", "design"), seed=head.get("seed", 0), solver=head.get("solver"),
+                   design_once=head.get("design_once", False),
+                   outputs=tuple(outputs), grid=tuple(GridAxis.from_dict(a, k) for k, a in enumerate(grid)),
+                   draws=random.get("draws", 0), vary=tuple(RandomVary.from_dict(v, k) for k, v in enumerate(vary)),
+                   checks=tuple(BoundCheck(name=c.get("name", f"check{k}"), measured=c.get("measured"),
+                                           bound=c.get("bound"), relation=c.get("relation", "<="))
+                                for k, c in enumerate(checks)),
+                   simulate=dict(simulate))
+
+
+def _side(name: Any) -> str:
+    return name.split(".", 1)[0] if isinstance(name, str) else "number"
+
+
+def _base_config(design: str, head: Mapping[str, Any], folder: Path | None) -> dict:
+    if "example" in head and "base" in head:
+        raise SpecError("campaign.base", "expected one of base = \"file.toml\" or example = \"name\", got both")
+    if "base" in head:
+        path = Path(_text(head["base"], "campaign.base"))
+        if not path.is_absolute() and folder is not None:
+            path = folder / path
+        try:
+            return tomllib.loads(path.read_text(encoding="utf-8"))
+        except OSError as exc:
+            raise SpecError("campaign.base", f"cannot read {str(path)!r} ({exc.strerror})") from exc
+        except tomllib.TOMLDecodeError as exc:
+            raise SpecError("campaign.base", f"{str(path)!r} is not valid TOML ({exc})") from exc
+    example = head.get("example")
+    if example is not None:
+        _text(example, "campaign.example", tuple(get_design(design).examples) or None)
+    return tomllib.loads(example_text(design, example))
+
+
+def load_campaign(path: str | Path) -> CampaignSpec:
+    """Read and validate a campaign file.
+
+    Raises
+    ------
+    SpecError
+        An unreadable or invalid file, naming the field and the value.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SpecError("CAMPAIGN.toml", f"cannot read {str(path)!r} ({exc.strerror})") from exc
+    try:
+        table = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError("CAMPAIGN.toml", f"{str(path)!r} is not valid TOML ({exc})") from exc
+    return CampaignSpec.from_dict(table, folder=path.parent)

@@ -1,0 +1,188 @@
+"""One point, run: a pure function from :class:`CampaignPoint` to :class:`PointResult`.
+
+:func:`run_point` never raises for a point's own trouble: bad input at that point, an infeasible
+design, a refused verification, a solver error, a diverging simulation or any other exception
+becomes a status and a reason, so that one point never stops a campaign. It writes no file (the
+certificate comes back as text) and reads nothing but its argument, so Dask may run it anywhere,
+retry it, or run it twice.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import os
+import socket
+import time
+import traceback
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from lmi_design.campaign.points import CampaignPoint
+from stability.errors import GraphError, MatrixValidationError, SolverError, SpecError
+
+__all__ = ["PointResult", "run_point", "flatten", "STATUSES"]
+
+#: Every status a row may have (``lost``: the worker died more often than Dask retries).
+STATUSES = ("ok", "infeasible", "invalid", "not_verified", "diverged", "failed", "lost")
+
+
+def _leaves(value: Any) -> int:
+    if isinstance(value, (list, tuple)):
+        return sum(_leaves(v) for v in value)
+    return 1
+
+
+def flatten(table: Any, prefix: str, *, max_list: int = 64) -> dict[str, Any]:
+    """Dotted names of the scalar leaves (numbers, booleans, None, strings) of a nested table.
+
+    Lists become ``name[i]`` (``name[i][j]`` for matrices) when they hold at most ``max_list``
+    leaves; longer ones (trajectories, large matrices) are left out.
+
+    Examples
+    --------
+    >>> flatten({"ugv": {"proposed": {"t": 51.4}}, "note": "x", "h": [1.0], "v": list(range(100))}, "m")
+    {'m.ugv.proposed.t': 51.4, 'm.note': 'x', 'm.h[0]': 1.0}
+    """
+    out: dict[str, Any] = {}
+    if isinstance(table, Mapping):
+        for key, value in table.items():
+            out.update(flatten(value, f"{prefix}.{key}", max_list=max_list))
+    elif isinstance(table, (list, tuple)):
+        if _leaves(table) <= max_list:
+            for k, value in enumerate(table):
+                out.update(flatten(value, f"{prefix}[{k}]", max_list=max_list))
+    elif table is None or isinstance(table, (bool, int, float, str)):
+        if isinstance(table, float) and not math.isfinite(table):
+            table = str(table)  # CSV and JSON both keep inf/nan as text
+        out[prefix] = table
+    return out
+
+
+@dataclass(frozen=True)
+class PointResult:
+    """What one point gave.
+
+    Attributes
+    ----------
+    index, digest : int, str
+        The point's position and spec digest.
+    status : str
+        One of :data:`STATUSES`.
+    reason : str
+        Empty for ``ok``; otherwise why (the design's message, the exception's text).
+    values : dict
+        Flattened ``bounds.*``, ``gains.*`` and ``metrics.*`` (scalar leaves only).
+    certificate_digest : str or None
+    certificate : Certificate or None
+        The certificate (the driver writes it to the certificates folder).
+    timings : dict
+        Seconds: ``design_s``, ``verify_s``, ``simulate_s``, ``total_s``.
+    worker : str
+        ``host:pid`` that ran it.
+    """
+
+    index: int
+    digest: str
+    status: str
+    reason: str = ""
+    values: dict = field(default_factory=dict)
+    certificate_digest: str | None = None
+    certificate: Any = field(default=None, repr=False)
+    timings: dict = field(default_factory=dict)
+    worker: str = ""
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise SpecError("status", f"expected one of {STATUSES}, got {self.status!r}")
+
+
+def _worker() -> str:
+    return f"{socket.gethostname()}:{os.getpid()}"
+
+
+def rebase(certificate: Any, design: str, config: Mapping[str, Any]) -> Any:
+    """``certificate`` (the base design's) with the problem of ``config``: same gains, digest recomputed.
+
+    Nothing here says the gains suit the new problem: the caller must verify the result.
+
+    Raises
+    ------
+    SpecError
+        A design whose certificate's problem is not its spec's ``to_dict()`` (design once does not apply).
+    """
+    from lmi_design.pipeline import spec_from_config
+
+    problem = spec_from_config(design, config).to_dict()
+    if set(problem) != set(certificate.problem):
+        raise SpecError("campaign.design_once", f"{design}'s certificate problem is not its config's spec "
+                                                f"(keys {sorted(certificate.problem)} vs {sorted(problem)})")
+    return certificate.replace(problem=problem, verification={})
+
+
+def run_point(point: CampaignPoint, base_certificate: Any = None) -> PointResult:
+    """Design (and verify, and simulate, as ``point.run`` says) one point.
+
+    With ``base_certificate`` (campaigns with ``design_once``) nothing is designed: the base
+    certificate is :func:`rebase`-d onto the point's config and verified from scratch; only a
+    VERIFIED one is simulated.
+
+    Examples
+    --------
+    >>> from lmi_design.campaign.spec import CampaignSpec
+    >>> from lmi_design.campaign.points import expand_points
+    >>> spec = CampaignSpec.from_dict({"campaign": {"design": "formation-uav-ugv"},
+    ...                                "grid": [{"key": "ugv.R_in", "values": [3.0, 7.0]}]})
+    >>> [(r.status, r.values.get("bounds.estimator_time")) for r in map(run_point, expand_points(spec))]
+    [('ok', 3.1416), ('invalid', None)]
+    """
+    from lmi_design.pipeline import design_config
+    from lmi_design.registry import get_design
+    from lmi_design.verify import verify
+
+    started = time.perf_counter()
+    timings = {"design_s": 0.0, "verify_s": 0.0, "simulate_s": 0.0}
+    digest = point.digest
+
+    def result(status: str, reason: str = "", **extra: Any) -> PointResult:
+        timings["total_s"] = time.perf_counter() - started
+        return PointResult(index=point.index, digest=digest, status=status, reason=reason, timings=dict(timings),
+                           worker=_worker(), **extra)
+
+    try:
+        if base_certificate is not None:
+            certificate = rebase(base_certificate, point.design, point.config)
+        else:
+            outcome = design_config(point.design, point.config, solver=point.solver)
+            if outcome.certificate is None:
+                timings["design_s"] = time.perf_counter() - started
+                return result("infeasible", outcome.message)
+            certificate = outcome.certificate
+        timings["design_s"] = time.perf_counter() - started
+        values = {**flatten(certificate.bounds, "bounds"), **flatten(certificate.gains, "gains")}
+        kept = {"values": values, "certificate_digest": certificate.digest, "certificate": certificate}
+        if point.run in ("design", "both") or base_certificate is not None:
+            mark = time.perf_counter()
+            report = verify(certificate)
+            timings["verify_s"] = time.perf_counter() - mark
+            if not report.verified:
+                return result("not_verified", f"{report.verdict.value}: {report.message}", **kept)
+        if point.run in ("simulate", "both"):
+            mark = time.perf_counter()
+            scenario = importlib.import_module(get_design(point.design).scenario)
+            simulated = scenario.simulate_certificate(certificate, out_dir=None, **point.simulate_options)
+            timings["simulate_s"] = time.perf_counter() - mark
+            metrics = dict(simulated.metrics)
+            values.update(flatten(metrics, "metrics"))
+            if metrics.get("diverged") is True:
+                return result("diverged", f"the simulation diverged at t = {metrics.get('diverged_at')}", **kept)
+        return result("ok", **kept)
+    except (SpecError, GraphError, MatrixValidationError) as exc:
+        return result("invalid", f"{type(exc).__name__}: {exc}")
+    except SolverError as exc:
+        return result("failed", f"SolverError: {exc}")
+    except Exception as exc:  # noqa: BLE001 — any other trouble of this point is recorded, not raised
+        where = traceback.extract_tb(exc.__traceback__)[-1]
+        return result("failed", f"{type(exc).__name__}: {exc} (at {os.path.basename(where.filename)}:{where.lineno})")
+
