@@ -19,11 +19,12 @@ Figures after Figs. 4–18 (:mod:`sims.li2025_plots`).
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from sims.li2025_loop import FormationRun, simulate_formation
+from sims.li2025_loop import CONTROLLERS, FormationRun, simulate_formation
 from sims.li2025_metrics import PAPER_TIMES, formation_metrics
 from sims.record import stderr_progress, write_run
 from stability.errors import SpecError
@@ -54,8 +55,11 @@ def _record(checks: Any, name: str) -> dict:
 
 
 def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None = None, t_end: float | None = None,
-                         progress: bool = False) -> FormationResult:
+                         progress: bool = False, controllers: Sequence[str] = CONTROLLERS) -> FormationResult:
     """Simulate a ``formation-uav-ugv`` certificate; write ``metrics.json``, the trajectory and the figures.
+
+    ``controllers`` names the UGV controllers run side by side (default both, ``proposed`` and
+    ``baseline``); a campaign that checks only the estimator may run one.
 
     Raises
     ------
@@ -71,8 +75,8 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     table = certificate.problem.get("simulation", {})
     horizon = float(t_end if t_end is not None else table.get("t_end", DEFAULT_T_END))
     dt = float(table.get("dt", DEFAULT_DT))
-    run = simulate_formation(problem, t_end=horizon, dt=dt, record_every=max(1, int(round(_RECORD_STEP / dt))),
-                             progress=stderr_progress(progress))
+    run = simulate_formation(problem, controllers=tuple(controllers), t_end=horizon, dt=dt,
+                             record_every=max(1, int(round(_RECORD_STEP / dt))), progress=stderr_progress(progress))
     metrics = formation_metrics(run)
     metrics["design"] = DESIGN_NAME
     scenario = "straight-line" if problem.leader.turn_rate == 0.0 else "circle"

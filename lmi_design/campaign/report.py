@@ -82,6 +82,8 @@ def summarise(spec: CampaignSpec, rows: Sequence[Mapping[str, str]], *, wall_s: 
             bad = [row["point"] for row in rows if row.get(column) == "violated"]
             lines.append(f"  !!! FINDING: {check.name} VIOLATED in {violated} points: {', '.join(bad[:20])}"
                          f"{' …' if len(bad) > 20 else ''}")
+    if len(spec.grid) == 2:
+        lines += _frontier(spec, rows)
     ok = [row for row in rows if row["status"] == "ok"]
     for name in spec.outputs:
         values = [v for v in (_value(row, name) for row in ok) if v is not None]
@@ -91,6 +93,25 @@ def summarise(spec: CampaignSpec, rows: Sequence[Mapping[str, str]], *, wall_s: 
         else:
             lines.append(f"  {name}: no value in any ok row")
     return "\n".join(lines)
+
+
+def _frontier(spec: CampaignSpec, rows: Sequence[Mapping[str, str]]) -> list[str]:
+    """Per value of the first axis, the largest value of the second with an ``ok`` row (e.g. the
+    largest certified delay per uncertainty scale)."""
+    first, second = spec.grid
+    lines = [f"  frontier: largest {second.key} with status ok, per {first.key}"]
+    for value in first.values:
+        here = [row for row in rows if _key(row.get(first.key)) == _key(_cell_text(value))]
+        good = [numeric(row.get(second.key)) for row in here if row["status"] == "ok"]
+        good = [g for g in good if g is not None]
+        tried = len(here)
+        shown = f"{max(good):g}" if good else "none"
+        lines.append(f"    {first.key} = {_cell_text(value)}: {shown} ({len(good)} of {tried} points ok)")
+    return lines
+
+
+def _cell_text(value: Any) -> str:
+    return repr(float(value)) if isinstance(value, (int, float)) and not isinstance(value, bool) else str(value)
 
 
 def _reasons(rows: Sequence[Mapping[str, str]], top: int = 3) -> list[tuple[str, int]]:

@@ -40,29 +40,23 @@ DELAY_GRID = {"campaign": {"name": "delay-grid", "design": "delay-stability", "r
 
 
 def write_campaign(tmp_path: Path, table: dict, name: str = "c.toml") -> Path:
-    lines = []
+    lines: list[str] = []
 
-    def value(v):
-        return json.dumps(v)
+    def block(header: str, body: dict) -> None:
+        lines.append(header)
+        lines.extend(f"{k} = {json.dumps(v)}" for k, v in body.items() if k != "vary")
 
-    head = table["campaign"]
-    lines.append("[campaign]")
-    lines += [f"{k} = {value(v)}" for k, v in head.items()]
+    block("[campaign]", table["campaign"])
     for axis in table.get("grid", []):
-        lines.append("[[grid]]")
-        lines += [f"{k} = {value(v)}" for k, v in axis.items()]
+        block("[[grid]]", axis)
     if "random" in table:
-        lines.append("[random]")
-        lines.append(f"draws = {table['random']['draws']}")
+        block("[random]", table["random"])
         for vary in table["random"].get("vary", []):
-            lines.append("[[random.vary]]")
-            lines += [f"{k} = {value(v)}" for k, v in vary.items()]
+            block("[[random.vary]]", vary)
     for check in table.get("check", []):
-        lines.append("[[check]]")
-        lines += [f"{k} = {value(v)}" for k, v in check.items()]
+        block("[[check]]", check)
     if "simulate" in table:
-        lines.append("[simulate]")
-        lines += [f"{k} = {value(v)}" for k, v in table["simulate"].items()]
+        block("[simulate]", table["simulate"])
     path = tmp_path / name
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     assert tomllib.loads(path.read_text()) == table  # the writer is faithful
@@ -359,3 +353,30 @@ def test_monte_carlo_checks_and_the_loud_violation(tmp_path, capsys):
     paths = plot_campaign(spec, rows, tmp_path / "mc" / "plots")
     assert {p.name for p in paths} == {"hist_estimator.png", "hist_too_tight.png"}
     assert columns_for(spec)[-10:-8] == ("check.estimator", "check.too_tight")
+
+
+# --- the shipped campaigns -------------------------------------------------------------------------
+
+SHIPPED = sorted(p for p in (Path(__file__).parents[2] / "examples" / "campaigns").glob("*.toml")
+                 if not p.name.endswith("_base.toml"))
+
+
+def test_every_paper_has_a_shipped_monte_carlo_and_the_two_maps_exist():
+    names = {p.stem for p in SHIPPED}
+    assert {f"{paper}_monte_carlo" for paper in ("zhou2025", "kang2025", "xiong2025", "wu2025", "li2025")} <= names
+    assert {"zhou2025_delay_uncertainty", "kang2025_dwell_tradeoff"} <= names
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
+def test_shipped_campaigns_load_expand_and_give_valid_configs(path):
+    from lmi_design.campaign.runner import _check_simulate_options
+    from lmi_design.pipeline import spec_from_config
+
+    spec = load_campaign(path)
+    _check_simulate_options(spec)
+    points = list(itertools.islice(expand_points(spec), 3))
+    for point in points:
+        spec_from_config(spec.design, point.config)  # the design accepts every point's config
+    if path.stem.endswith("monte_carlo"):
+        assert spec.draws == 1000 and spec.checks and spec.design_once == (spec.design != "formation-uav-ugv")
+        assert len({p.digest for p in points}) == len(points)
