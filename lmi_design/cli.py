@@ -63,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--json", action="store_true")
     sweep = commands.add_parser("sweep", help="run a campaign (grid and/or Monte Carlo draws) on Dask")
     sweep.add_argument("campaign", metavar="CAMPAIGN.toml")
-    sweep.add_argument("--out", default=None, metavar="DIR", help="output folder (default: <campaign>-results/)")
+    sweep.add_argument("--out", default=None, metavar="DIR", help="output folder (default: ./<campaign name>-results/)")
     sweep.add_argument("--scheduler", default=None, metavar="ADDRESS",
                        help="an existing Dask scheduler, e.g. tcp://host:8786 (default: a local cluster)")
     sweep.add_argument("--workers", type=int, default=None, metavar="N",
@@ -314,10 +314,11 @@ def _run_sweep(args: argparse.Namespace) -> int:
     from lmi_design.campaign.report import plot_campaign, summarise
 
     spec = load_campaign(args.campaign)
-    out = Path(args.out or f"{Path(args.campaign).with_suffix('')}-results")
+    out = Path(args.out or f"{Path(args.campaign).stem}-results")
     bar = None if args.quiet or args.json else ProgressBar()
+    note = None if bar is None else (lambda text: print(f"  … {text}", file=sys.stderr, flush=True))
     run = run_campaign(spec, out, scheduler=args.scheduler, workers=args.workers, resume=args.resume,
-                       limit=args.limit, fmt=args.format, progress=bar)
+                       limit=args.limit, fmt=args.format, progress=bar, note=note)
     from lmi_design.campaign.store import ResultStore
 
     rows = ResultStore.read_rows(run.folder)

@@ -63,7 +63,7 @@ def summarise(spec: CampaignSpec, rows: Sequence[Mapping[str, str]], *, wall_s: 
     if ran is not None and wall_s is not None:
         rate = ran / wall_s if wall_s > 0 else 0.0
         head += f"; this run {ran} points in {wall_s:.1f} s ({rate:.2f} pts/s"
-        head += f" on {workers} workers, {scheduler})" if workers else ")"
+        head += f" on {workers} worker{'s' if workers != 1 else ''}, {scheduler})" if workers else ")"
     lines = [head]
     counts: dict[str, int] = {}
     for row in rows:

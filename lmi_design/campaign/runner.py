@@ -131,7 +131,7 @@ def _row(spec: CampaignSpec, point: CampaignPoint, result: PointResult, certific
 
 def _base_certificate(spec: CampaignSpec, folder: Path) -> Any:
     """The base design of a ``design_once`` campaign: ``folder/base_certificate.json`` if a resume
-    finds it (and it verifies), else designed now and written there."""
+    finds it (and it verifies), else designed now (the caller writes it there)."""
     from lmi_design.campaign.task import rebase
     from lmi_design.certificate import read_certificate
     from lmi_design.pipeline import design_config
@@ -147,7 +147,6 @@ def _base_certificate(spec: CampaignSpec, folder: Path) -> Any:
     if outcome.certificate is None:
         raise InfeasibleError(f"design_once: the base config of {spec.design} is not certified: {outcome.message}")
     rebase(outcome.certificate, spec.design, spec.base)  # the design must support rebasing (SpecError if not)
-    write_certificate(outcome.certificate, path)
     return outcome.certificate
 
 
@@ -182,7 +181,8 @@ def _client(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
 def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathLike, *,
                  scheduler: str | None = None, workers: int | None = None, resume: bool = False,
                  limit: int | None = None, fmt: str = "csv",
-                 progress: Callable[[Progress], None] | None = None) -> CampaignRun:
+                 progress: Callable[[Progress], None] | None = None,
+                 note: Callable[[str], None] | None = None) -> CampaignRun:
     """Run every point of ``campaign`` (or its first ``limit``) and stream the rows to ``out``.
 
     Parameters
@@ -203,6 +203,8 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
         ``parquet`` also writes ``results.parquet`` at the end.
     progress : callable, optional
         Called with a :class:`Progress` after every point.
+    note : callable, optional
+        Called with a line of text before the slow steps (the base design, the cluster's start).
 
     Raises
     ------
@@ -225,7 +227,16 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
     points = itertools.islice(expand_points(spec), total)
     if scheduler is not None:
         _reachable(scheduler)  # before the folder exists: a typo in the address leaves nothing behind
+    ResultStore.check_folder(out, resume=resume)
+    base = None
+    if spec.design_once:
+        # before the table exists: a base config that is not certified leaves no folder behind
+        if note is not None:
+            note(f"designing the base config of {spec.design} once (design_once) …")
+        base = _base_certificate(spec, Path(out))
     store = ResultStore(out, columns_for(spec), campaign_digest(spec), resume=resume)
+    if base is not None:
+        write_certificate(base, store.folder / "base_certificate.json")
     started = time.perf_counter()
     skipped = ran = failed = 0
 
@@ -238,13 +249,14 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
             return point
         return None
 
-    base = _base_certificate(spec, store.folder) if spec.design_once else None
     first = next_point()
     client = cluster = None
     address, threads = "none (nothing to run)", 0
     try:
         if first is not None:
             # the cluster only when there is work: a resume with nothing left starts none
+            if note is not None:
+                note(f"connecting to {scheduler} …" if scheduler else "starting a local Dask cluster …")
             client, cluster = _client(scheduler, workers)
             from distributed import as_completed
 

@@ -78,9 +78,7 @@ class ResultStore:
         meta = {"campaign_digest": campaign_digest, "columns": list(self.columns)}
         self.done: dict[str, str] = {}
         if self.path.exists():
-            if not resume:
-                raise SpecError("--out", f"{str(self.folder)!r} already holds results.csv; pass --resume to "
-                                         "continue it, or choose another folder")
+            self.check_folder(self.folder, resume=resume)
             stored = json.loads(meta_path.read_text(encoding="utf-8")) if meta_path.exists() else {}
             if stored.get("campaign_digest") != campaign_digest:
                 raise SpecError("--resume", f"{str(self.folder)!r} holds another campaign's results "
@@ -92,6 +90,13 @@ class ResultStore:
             atomic_write(self.path, lambda tmp: tmp.write_text(self._line(self.columns), encoding="utf-8"))
         self.certificates.mkdir(exist_ok=True)
         self._handle = open(self.path, "a", encoding="utf-8", newline="")
+
+    @staticmethod
+    def check_folder(folder: str | os.PathLike, *, resume: bool) -> None:
+        """Refuse, before anything is written, a folder holding a table when not resuming."""
+        if (Path(folder) / "results.csv").exists() and not resume:
+            raise SpecError("--out", f"{str(folder)!r} already holds results.csv; pass --resume to "
+                                     "continue it, or choose another folder")
 
     @staticmethod
     def _line(cells: Iterable[str]) -> str:

@@ -380,3 +380,25 @@ def test_shipped_campaigns_load_expand_and_give_valid_configs(path):
     if path.stem.endswith("monte_carlo"):
         assert spec.draws == 1000 and spec.checks and spec.design_once == (spec.design != "formation-uav-ugv")
         assert len({p.digest for p in points}) == len(points)
+
+
+def test_design_once_refuses_an_uncertified_base_and_reverifies_each_point(tmp_path, capsys):
+    config = example_text("delay-stability")
+    assert "h = 4.0" in config
+    (tmp_path / "h8.toml").write_text(config.replace("h = 4.0", "h = 8.0"), encoding="utf-8")
+    (tmp_path / "h4.toml").write_text(config, encoding="utf-8")
+    path = write_campaign(tmp_path, {"campaign": {"design": "delay-stability", "base": "h8.toml", "run": "simulate",
+                                                  "design_once": True}}, "once8.toml")
+    out = tmp_path / "out8"
+    assert main(["sweep", str(path), "--out", str(out), "--quiet"]) == 1
+    assert "design_once: the base config of delay-stability is not certified" in capsys.readouterr().err
+    assert not out.exists()
+    # gains certified for h = 4 kept on a grid of delays: the larger ones are refused by verification
+    path = write_campaign(tmp_path, {"campaign": {"design": "delay-stability", "base": "h4.toml", "run": "simulate",
+                                                  "design_once": True},
+                                     "grid": [{"key": "system.h", "values": [2.0, 4.0, 8.0]}],
+                                     "simulate": {"t_end": 2.0}}, "once4.toml")
+    assert main(["sweep", str(path), "--out", str(tmp_path / "out4"), "--quiet", "--no-plots"]) == 0
+    rows = {float(r["system.h"]): r for r in read_rows(tmp_path / "out4")}
+    assert rows[4.0]["status"] == "ok" and rows[8.0]["status"] == "not_verified"
+    assert (tmp_path / "out4" / "base_certificate.json").exists()
