@@ -153,17 +153,18 @@ def plot_campaign(spec: CampaignSpec, rows: Sequence[Mapping[str, str]], folder:
     if len(spec.grid) == 1:
         axis = spec.grid[0]
         for name in _outputs(spec):
-            paths += _curve(axis.key, name, ok, folder)
+            paths += _curve(axis.key, name, ok, folder, label=_label(axis))
     elif len(spec.grid) == 2:
         for name in _outputs(spec):
             paths += _heatmap(spec, name, rows, folder)
+            paths += _family(spec, name, ok, folder)
     if spec.draws:
         for check in spec.checks:
             paths += _histogram(check, rows, folder)
     return paths
 
 
-def _curve(key: str, name: str, rows: Sequence[Mapping[str, str]], folder: Path) -> list[Path]:
+def _curve(key: str, name: str, rows: Sequence[Mapping[str, str]], folder: Path, *, label: str) -> list[Path]:
     by_x: dict[float, list[float]] = {}
     for row in rows:
         x, y = numeric(row.get(key)), _value(row, name)
@@ -179,7 +180,7 @@ def _curve(key: str, name: str, rows: Sequence[Mapping[str, str]], folder: Path)
     if max(map(len, groups)) > 1:
         ax.fill_between(xs, [g.min() for g in groups], [g.max() for g in groups], alpha=0.25, label="range over draws")
         ax.legend(fontsize=8)
-    ax.set(xlabel=key, ylabel=name, title=f"{name} against {key} (ok points)")
+    ax.set(xlabel=label, ylabel=name, title=f"{name} against {key} (ok points)")
     ax.grid(alpha=0.3)
     return [_save(figure, folder / f"curve_{_slug(name)}.png")]
 
@@ -206,9 +207,41 @@ def _heatmap(spec: CampaignSpec, name: str, rows: Sequence[Mapping[str, str]], f
     ax.set_yticks(range(len(first.values)), [f"{v:g}" if isinstance(v, (int, float)) else str(v) for v in first.values])
     ax.set_xticks(range(len(second.values)), [f"{v:g}" if isinstance(v, (int, float)) else str(v)
                                               for v in second.values], rotation=45)
-    ax.set(ylabel=first.key, xlabel=second.key, title=f"{name} (grey: no certified value)")
+    ax.set(ylabel=_label(first), xlabel=_label(second), title=f"{name} (grey: no certified value)")
     figure.colorbar(image, ax=ax, label=name)
     return [_save(figure, folder / f"heatmap_{_slug(name)}.png")]
+
+
+def _family(spec: CampaignSpec, name: str, rows: Sequence[Mapping[str, str]], folder: Path) -> list[Path]:
+    """``name`` against the second axis, one curve per value of the first (e.g. T_f against T_c per χ)."""
+    first, second = spec.grid
+    figure = _figure((6.8, 4.4))
+    ax = figure.subplots()
+    drawn: list[float] = []
+    for value in first.values:
+        by_x: dict[float, list[float]] = {}
+        for row in rows:
+            x, y = numeric(row.get(second.key)), _value(row, name)
+            if _key(row.get(first.key)) == _key(_cell_text(value)) and x is not None and y is not None:
+                by_x.setdefault(x, []).append(y)
+        if by_x:
+            xs = sorted(by_x)
+            ys = [float(np.median(by_x[x])) for x in xs]
+            drawn += ys
+            ax.plot(xs, ys, "o-", ms=3, lw=1.1, label=f"{_label(first)} = {_cell_text(value)}")
+    if not drawn:
+        return []
+    if min(drawn) > 0 and max(drawn) / min(drawn) > 100:
+        ax.set_yscale("log")
+    ax.set(xlabel=_label(second), ylabel=name, title=f"{name} against {second.key} (ok points)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return [_save(figure, folder / f"curves_{_slug(name)}.png")]
+
+
+def _label(axis: Any) -> str:
+    """An axis's name, saying how its values meet the base value."""
+    return {"set": axis.key, "scale": f"{axis.key} (× base)", "add": f"{axis.key} (base +)"}[axis.mode]
 
 
 def _key(cell: str | None) -> str:
@@ -225,7 +258,13 @@ def _histogram(check: Any, rows: Sequence[Mapping[str, str]], folder: Path) -> l
     violated = sum(row.get(f"check.{check.name}") == "violated" for row in rows)
     figure = _figure((6.5, 4.0))
     ax = figure.subplots()
-    ax.hist(measured, bins=min(40, max(5, len(measured) // 10)), color="tab:blue", alpha=0.8)
+    bins: Any = min(40, max(5, len(measured) // 10))
+    span = [*measured, *bounds]
+    # a bound decades away from the draws (a loose one) would squeeze them into one bar: log axis
+    if min(span) > 0 and max(span) / min(span) > 30:
+        bins = np.geomspace(min(measured), max(measured) * (1 + 1e-9), bins + 1)
+        ax.set_xscale("log")
+    ax.hist(measured, bins=bins, color="tab:blue", alpha=0.8)
     if bounds:
         low, high = min(bounds), max(bounds)
         ax.axvline(low, color="red", lw=1.5, label=f"certified bound {low:.4g}" + (f"–{high:.4g}" if high > low else ""))

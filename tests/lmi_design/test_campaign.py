@@ -216,7 +216,10 @@ def test_same_seeds_give_the_same_rows():
 def test_small_campaign_end_to_end_through_the_local_default(tmp_path, capsys):
     path = write_campaign(tmp_path, DELAY_GRID)
     out = tmp_path / "results"
-    code = main(["sweep", str(path), "--out", str(out)])
+    assert main(["sweep", str(path), "--out", str(out), "--limit", "2", "--quiet", "--no-plots"]) == 0
+    assert [r["point"] for r in read_rows(out)] in (["0", "1"], ["1", "0"])  # the first two only
+    capsys.readouterr()
+    code = main(["sweep", str(path), "--out", str(out), "--resume"])
     captured = capsys.readouterr()
     assert code == 0
     rows = read_rows(out)
@@ -226,7 +229,7 @@ def test_small_campaign_end_to_end_through_the_local_default(tmp_path, capsys):
     assert all(float(r["bounds.certified_delay[0]"]) == float(r["system.h"]) for r in ok)
     for row in ok:  # every certificate written is whole and verifies
         assert main(["verify", str(out / row["certificate"])]) == 0
-    assert "ok 3" in captured.err and "remaining 0" in captured.err  # the progress bar
+    assert "4/4  ok 1  failed 1  remaining 0" in captured.err  # the progress bar: 2 resumed, 2 run now
     assert "status: ok 3, infeasible 1" in captured.out
     assert (out / "plots" / "curve_bounds_certified_delay_0.png").stat().st_size > 1000
     # a second run into the same folder is refused; --resume finds nothing to do
@@ -247,24 +250,23 @@ def test_a_failing_point_is_recorded_and_the_rest_completes(tmp_path):
     assert rows[3.0]["bounds.estimator_time"] == "3.1416"
 
 
-def test_limit_then_resume_after_a_kill_loses_nothing_and_repeats_nothing(tmp_path):
+def test_resume_after_a_kill_loses_nothing_and_repeats_nothing(tmp_path):
     table = {"campaign": {"name": "kill", "design": "delay-stability", "run": "design"},
              "grid": [{"key": "system.h", "range": [0.5, 6.0, 40]}]}
     path = write_campaign(tmp_path, table)
     out = tmp_path / "out"
-    assert main(["sweep", str(path), "--out", str(out), "--limit", "3", "--quiet", "--no-plots"]) == 0
-    assert len(read_rows(out)) == 3
-    command = [sys.executable, "-m", "lmi_design.cli", "sweep", str(path), "--out", str(out), "--resume",
+    command = [sys.executable, "-m", "lmi_design.cli", "sweep", str(path), "--out", str(out),
                "--quiet", "--no-plots", "--workers", "2"]
     process = subprocess.Popen(command, start_new_session=True, stdout=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and process.poll() is None and len(read_rows(out)) < 10:
+    while time.monotonic() < deadline and process.poll() is None and (
+            not (out / "results.csv").exists() or len(read_rows(out)) < 10):
         time.sleep(0.05)
     os.killpg(process.pid, signal.SIGKILL)
     process.wait()
     killed_at = len(read_rows(out))
-    assert 3 <= killed_at < 40, "the campaign should have been killed part-way"
+    assert 10 <= killed_at < 40, "the campaign should have been killed part-way"
     with open(out / "results.csv", "a") as handle:  # a row cut by the kill
         handle.write("99,sha256:half")
     assert main(["sweep", str(path), "--out", str(out), "--resume", "--quiet", "--no-plots"]) == 0
@@ -402,3 +404,20 @@ def test_design_once_refuses_an_uncertified_base_and_reverifies_each_point(tmp_p
     rows = {float(r["system.h"]): r for r in read_rows(tmp_path / "out4")}
     assert rows[4.0]["status"] == "ok" and rows[8.0]["status"] == "not_verified"
     assert (tmp_path / "out4" / "base_certificate.json").exists()
+
+
+def test_two_axis_summary_frontier_and_plots_from_synthetic_rows(tmp_path):
+    spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability", "outputs": ["bounds.x"]},
+                                   "grid": [{"key": "system.h", "values": [1.0, 2.0]},
+                                            {"key": "lkf.order", "values": [1, 2, 3]}]})
+    rows = []
+    for n, (h, order) in enumerate(itertools.product([1.0, 2.0], [1, 2, 3])):
+        ok = order <= (3 if h == 1.0 else 1)  # h = 1: all certified; h = 2: only order 1
+        rows.append({"point": str(n), "status": "ok" if ok else "infeasible", "reason": "" if ok else "refused",
+                     "system.h": repr(h), "lkf.order": str(order), "bounds.x": repr(h * order) if ok else "",
+                     "values": "{}"})
+    text = summarise(spec, rows)
+    assert "system.h = 1.0: 3 (3 of 3 points ok)" in text and "system.h = 2.0: 1 (1 of 3 points ok)" in text
+    assert "bounds.x: min 1, median 2, max 3 over 4 ok points" in text
+    names = {p.name for p in plot_campaign(spec, rows, tmp_path)}
+    assert names == {"heatmap_bounds_x.png", "curves_bounds_x.png"}
