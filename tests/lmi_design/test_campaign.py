@@ -421,3 +421,17 @@ def test_two_axis_summary_frontier_and_plots_from_synthetic_rows(tmp_path):
     assert "bounds.x: min 1, median 2, max 3 over 4 ok points" in text
     names = {p.name for p in plot_campaign(spec, rows, tmp_path)}
     assert names == {"heatmap_bounds_x.png", "curves_bounds_x.png"}
+
+
+def test_parquet_needs_pyarrow_or_writes_the_table(tmp_path):
+    import importlib.util
+
+    spec = CampaignSpec.from_dict({"campaign": {"design": "formation-uav-ugv"},
+                                   "grid": [{"key": "ugv.R_in", "values": [3.0]}]})
+    if importlib.util.find_spec("pyarrow") is None:
+        with pytest.raises(SpecError, match="^--format: parquet needs pyarrow"):
+            run_campaign(spec, tmp_path / "out", workers=1, fmt="parquet")
+        assert not (tmp_path / "out").exists()
+    else:  # pragma: no cover - pyarrow is an optional extra
+        run = run_campaign(spec, tmp_path / "out", workers=1, fmt="parquet")
+        assert run.table.name == "results.parquet" and run.table.stat().st_size > 0
