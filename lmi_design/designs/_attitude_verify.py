@@ -29,8 +29,7 @@ from lmi_design.designs._attitude_conditions import (
 )
 from lmi_design.designs._attitude_report import CHECK_PREFIXES, verifiable_checks
 from lmi_design.designs._attitude_spec import AttitudeSelftriggeredSpec, gains_from_problem
-from lmi_design.designs._closed_form import field_claims
-from lmi_design.designs._common import matches
+from lmi_design.designs._closed_form import field_claims, record_claims
 from lmi_design.registry import Claim, Rebuilt
 
 __all__ = ["rebuild"]
@@ -64,16 +63,6 @@ def rebuild(certificate: Certificate) -> Rebuilt:
                             "(g + g_bar)/Fv of problem.gains, exactly, rounded up to 6 significant digits")
     conditions = attitude_conditions(problem, spec.simulation.t_end)
     records = verifiable_checks(conditions, lemma1_record(problem), trigger_record(problem), bounds)
-    checks = {c.get("name"): c for c in certificate.checks if isinstance(c, Mapping)}
-    for record in records:
-        stored = checks.get(record["name"])
-        claims.append(Claim(f"checks.{record['name']}", (stored or {}).get("verdict"), record["verdict"],
-                            matches(stored, record), record["meaning"]))
-    names = {r["name"] for r in records}
-    extra = sorted(n for n in checks if isinstance(n, str) and n.startswith(CHECK_PREFIXES) and n not in names)
-    if extra:
-        claims.append(Claim("checks", extra, "not recomputed", False, f"records nobody recomputes: {extra}"))
-    failing = [c.name for c in conditions if not c.holds]
-    claims.append(Claim("certified", "every condition holds", failing or "none", not failing,
-                        "a certificate is issued only when every hypothesis of wu2025's theorem holds"))
+    claims += record_claims(certificate.checks, records, CHECK_PREFIXES, conditions,
+                            "every hypothesis of wu2025's theorem")
     return Rebuilt(ConditionSet((), ()), {}, tuple(claims))

@@ -21,7 +21,8 @@ from lmi_design.designs._common import matches
 from lmi_design.registry import Claim
 from stability.errors import InfeasibleError
 
-__all__ = ["Condition", "Verdicts", "NotCertifiedError", "failure_message", "certify", "field_claims"]
+__all__ = ["Condition", "Verdicts", "NotCertifiedError", "failure_message", "certify", "field_claims",
+           "record_claims"]
 
 
 @dataclass(frozen=True)
@@ -161,4 +162,35 @@ def field_claims(kind: str, stored: Any, recomputed: Mapping[str, Any], meaning:
     extra = sorted(set(stored) - set(recomputed))
     if extra:
         claims.append(Claim(kind, sorted(stored), list(recomputed), False, f"unknown {kind} stated: {extra}"))
+    return claims
+
+
+def record_claims(stored_checks: Sequence[Any], records: Sequence[Mapping[str, Any]], prefixes: tuple[str, ...],
+                  conditions: Sequence[Condition], hypotheses: str) -> list[Claim]:
+    """The claims on a closed-form certificate's ``checks``: one per recomputed record, one against
+    stored records under ``prefixes`` that nothing recomputes, and one that every condition holds.
+
+    ``hypotheses`` names what must hold for a certificate to be issued (e.g. "every hypothesis
+    li2025 states").
+
+    Examples
+    --------
+    >>> record = {"name": "p.a", "verdict": "holds", "meaning": "m"}
+    >>> ok = Condition("a", "x > 0", {"x": 1}, True, "here")
+    >>> [c.holds for c in record_claims([record, {"name": "p.b"}], [record], ("p.",), [ok], "it")]
+    [True, False, True]
+    """
+    checks = {c.get("name"): c for c in stored_checks if isinstance(c, Mapping)}
+    claims = []
+    for record in records:
+        stored = checks.get(record["name"])
+        claims.append(Claim(f"checks.{record['name']}", (stored or {}).get("verdict"), record["verdict"],
+                            matches(stored, record), record["meaning"]))
+    names = {r["name"] for r in records}
+    extra = sorted(n for n in checks if isinstance(n, str) and n.startswith(prefixes) and n not in names)
+    if extra:
+        claims.append(Claim("checks", extra, "not recomputed", False, f"records nobody recomputes: {extra}"))
+    failing = [c.name for c in conditions if not c.holds]
+    claims.append(Claim("certified", "every condition holds", failing or "none", not failing,
+                        f"a certificate is issued only when {hypotheses} holds"))
     return claims

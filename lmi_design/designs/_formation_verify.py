@@ -22,8 +22,7 @@ from typing import Any, Mapping
 
 from lmi_design.certificate import Certificate
 from lmi_design.conditions import ConditionSet
-from lmi_design.designs._closed_form import field_claims
-from lmi_design.designs._common import matches
+from lmi_design.designs._closed_form import field_claims, record_claims
 from lmi_design.designs._formation_conditions import (
     collision_record,
     estimator_record,
@@ -68,16 +67,6 @@ def rebuild(certificate: Certificate) -> Rebuilt:
     conditions = formation_conditions(problem)
     records = verifiable_checks(conditions, estimator_record(problem), uav_record(problem),
                                 theorem3_record(problem, spec.simulation.varpi), collision_record(problem), bounds)
-    checks = {c.get("name"): c for c in certificate.checks if isinstance(c, Mapping)}
-    for record in records:
-        stored = checks.get(record["name"])
-        claims.append(Claim(f"checks.{record['name']}", (stored or {}).get("verdict"), record["verdict"],
-                            matches(stored, record), record["meaning"]))
-    names = {r["name"] for r in records}
-    extra = sorted(n for n in checks if isinstance(n, str) and n.startswith(CHECK_PREFIXES) and n not in names)
-    if extra:
-        claims.append(Claim("checks", extra, "not recomputed", False, f"records nobody recomputes: {extra}"))
-    failing = [c.name for c in conditions if not c.holds]
-    claims.append(Claim("certified", "every condition holds", failing or "none", not failing,
-                        "a certificate is issued only when every hypothesis li2025 states holds"))
+    claims += record_claims(certificate.checks, records, CHECK_PREFIXES, conditions,
+                            "every hypothesis li2025 states")
     return Rebuilt(ConditionSet((), ()), {}, tuple(claims))
