@@ -20,6 +20,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from lmi_design.campaign.spec import CampaignSpec
+from lmi_design.campaign.store import cell_text
 from stability.files import atomic_write
 
 __all__ = ["summarise", "plot_campaign", "numeric"]
@@ -101,17 +102,13 @@ def _frontier(spec: CampaignSpec, rows: Sequence[Mapping[str, str]]) -> list[str
     first, second = spec.grid
     lines = [f"  frontier: largest {second.key} with status ok, per {first.key}"]
     for value in first.values:
-        here = [row for row in rows if _key(row.get(first.key)) == _key(_cell_text(value))]
+        here = [row for row in rows if _key(row.get(first.key)) == _key(cell_text(value))]
         good = [numeric(row.get(second.key)) for row in here if row["status"] == "ok"]
         good = [g for g in good if g is not None]
         tried = len(here)
         shown = f"{max(good):g}" if good else "none"
-        lines.append(f"    {first.key} = {_cell_text(value)}: {shown} ({len(good)} of {tried} points ok)")
+        lines.append(f"    {first.key} = {cell_text(value)}: {shown} ({len(good)} of {tried} points ok)")
     return lines
-
-
-def _cell_text(value: Any) -> str:
-    return repr(float(value)) if isinstance(value, (int, float)) and not isinstance(value, bool) else str(value)
 
 
 def _reasons(rows: Sequence[Mapping[str, str]], top: int = 3) -> list[tuple[str, int]]:
@@ -188,8 +185,8 @@ def _curve(key: str, name: str, rows: Sequence[Mapping[str, str]], folder: Path,
 def _heatmap(spec: CampaignSpec, name: str, rows: Sequence[Mapping[str, str]], folder: Path) -> list[Path]:
     first, second = spec.grid
     grid = np.full((len(first.values), len(second.values)), np.nan)
-    index_a = {repr(float(v)) if isinstance(v, (int, float)) else str(v): i for i, v in enumerate(first.values)}
-    index_b = {repr(float(v)) if isinstance(v, (int, float)) else str(v): j for j, v in enumerate(second.values)}
+    index_a = {_key(cell_text(v)): i for i, v in enumerate(first.values)}
+    index_b = {_key(cell_text(v)): j for j, v in enumerate(second.values)}
     cells: dict[tuple[int, int], list[float]] = {}
     for row in rows:
         a, b = _key(row.get(first.key)), _key(row.get(second.key))
@@ -222,13 +219,13 @@ def _family(spec: CampaignSpec, name: str, rows: Sequence[Mapping[str, str]], fo
         by_x: dict[float, list[float]] = {}
         for row in rows:
             x, y = numeric(row.get(second.key)), _value(row, name)
-            if _key(row.get(first.key)) == _key(_cell_text(value)) and x is not None and y is not None:
+            if _key(row.get(first.key)) == _key(cell_text(value)) and x is not None and y is not None:
                 by_x.setdefault(x, []).append(y)
         if by_x:
             xs = sorted(by_x)
             ys = [float(np.median(by_x[x])) for x in xs]
             drawn += ys
-            ax.plot(xs, ys, "o-", ms=3, lw=1.1, label=f"{_label(first)} = {_cell_text(value)}")
+            ax.plot(xs, ys, "o-", ms=3, lw=1.1, label=f"{_label(first)} = {cell_text(value)}")
     if not drawn:
         return []
     if min(drawn) > 0 and max(drawn) / min(drawn) > 100:

@@ -20,7 +20,7 @@ from typing import Any
 from stability.errors import SpecError
 from stability.files import atomic_write
 
-__all__ = ["ResultStore", "columns_for"]
+__all__ = ["ResultStore", "columns_for", "cell_text"]
 
 _HEAD = ("point", "digest", "status", "reason")
 _TAIL = ("certificate_digest", "certificate", "design_s", "verify_s", "simulate_s", "total_s", "worker", "values")
@@ -41,7 +41,8 @@ def columns_for(spec: Any) -> tuple[str, ...]:
             *(f"check.{c.name}" for c in spec.checks), *_TAIL)
 
 
-def _cell(value: Any) -> str:
+def cell_text(value: Any) -> str:
+    """The text a value takes in the table (``repr`` for floats, JSON for lists and tables)."""
     if value is None:
         return ""
     if isinstance(value, bool):
@@ -127,7 +128,7 @@ class ResultStore:
         unknown = set(row) - set(self.columns)
         if unknown:
             raise SpecError("row", f"unknown columns {sorted(unknown)}")
-        self._handle.write(self._line(_cell(row.get(c)) for c in self.columns))
+        self._handle.write(self._line(cell_text(row.get(c)) for c in self.columns))
         self._handle.flush()
         os.fsync(self._handle.fileno())
         self.done[str(row["digest"])] = str(row["status"])

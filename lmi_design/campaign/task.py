@@ -74,7 +74,6 @@ class PointResult:
         Empty for ``ok``; otherwise why (the design's message, the exception's text).
     values : dict
         Flattened ``bounds.*``, ``gains.*`` and ``metrics.*`` (scalar leaves only).
-    certificate_digest : str or None
     certificate : Certificate or None
         The certificate (the driver writes it to the certificates folder).
     timings : dict
@@ -88,7 +87,6 @@ class PointResult:
     status: str
     reason: str = ""
     values: dict = field(default_factory=dict)
-    certificate_digest: str | None = None
     certificate: Any = field(default=None, repr=False)
     timings: dict = field(default_factory=dict)
     worker: str = ""
@@ -96,6 +94,11 @@ class PointResult:
     def __post_init__(self) -> None:
         if self.status not in STATUSES:
             raise SpecError("status", f"expected one of {STATUSES}, got {self.status!r}")
+
+    @property
+    def certificate_digest(self) -> str | None:
+        """The certificate's digest (None without one)."""
+        return None if self.certificate is None else self.certificate.digest
 
 
 def _worker() -> str:
@@ -161,7 +164,7 @@ def run_point(point: CampaignPoint, base_certificate: Any = None) -> PointResult
             certificate = outcome.certificate
         timings["design_s"] = time.perf_counter() - started
         values = {**flatten(certificate.bounds, "bounds"), **flatten(certificate.gains, "gains")}
-        kept = {"values": values, "certificate_digest": certificate.digest, "certificate": certificate}
+        kept = {"values": values, "certificate": certificate}
         if point.run in ("design", "both") or base_certificate is not None:
             mark = time.perf_counter()
             report = verify(certificate)
