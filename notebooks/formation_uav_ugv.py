@@ -42,6 +42,7 @@ from scipy.optimize import brentq
 from lmi_design import verify
 from lmi_design.designs import formation_uav_ugv
 from lmi_design.registry import example_text
+from sims.engine import SimulationOptions, simulate
 from sims.li2025_loop import simulate_formation
 from sims.li2025_metrics import PAPER_TIMES, formation_metrics
 from sims.li2025_plots import plot_top_view, plot_uav_errors, plot_ugv_distances, plot_ugv_errors
@@ -485,8 +486,8 @@ display(Image(filename=str(plot_ugv_distances(run_t1, out / "distances_table1_or
 # over all starts, $1/(\mu_3(\mu_4 - 1))$, which is what the paper's "fixed time" asks of it. So our
 # $\mu_4 = 2$.
 #
-# The run of §4 shows the start of that. To see it to the end, the six UAVs alone for 150 s (RK4,
-# 50 ms), with the estimator replaced by its output after $T_s$ (the exact leader; the estimator's
+# The run of §4 shows the start of that. To see it to the end, the six UAVs alone for 150 s (RK4 on
+# the shared engine, 50 ms), with the estimator replaced by its output after $T_s$ (the exact leader; the estimator's
 # transient does not change the outcome, docs/reconstruction/li2025.md), for three values of $\mu_4$:
 
 # %%
@@ -515,25 +516,12 @@ def uav_rates(t, x):
 
 x_uav = np.zeros((len(MU4_VALUES), N_UAV, 4))
 x_uav[..., :3], x_uav[..., 3] = problem.uav_positions, problem.uav_headings
-t_uav, dist_uav = [0.0], []
-
-
-def slot_distance(t, x):
-    return np.linalg.norm(x[..., :2] - leader.state(t)[:2] - offsets_a[:, :2], axis=-1)
-
-
-dist_uav.append(slot_distance(0.0, x_uav))
-for step in range(int(round(T_UAV / DT_UAV))):
-    t = step * DT_UAV
-    k1 = uav_rates(t, x_uav)
-    k2 = uav_rates(t + DT_UAV / 2, x_uav + DT_UAV / 2 * k1)
-    k3 = uav_rates(t + DT_UAV / 2, x_uav + DT_UAV / 2 * k2)
-    k4 = uav_rates(t + DT_UAV, x_uav + DT_UAV * k3)
-    x_uav = x_uav + DT_UAV / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    if (step + 1) % 4 == 0:
-        t_uav.append((step + 1) * DT_UAV)
-        dist_uav.append(slot_distance(t_uav[-1], x_uav))
-t_uav, dist_uav = np.array(t_uav), np.array(dist_uav)                      # (K,), (K, len(MU4_VALUES), 6)
+shape = x_uav.shape
+uav_run = simulate(lambda t, x, lookup: uav_rates(t, x.reshape(shape)).ravel(), x_uav.ravel(),
+                   options=SimulationOptions(dt=DT_UAV, t_end=T_UAV, record_every=4))
+t_uav = uav_run.t
+positions = uav_run.x.reshape(len(t_uav), *shape)[..., :2]                     # (K, len(MU4_VALUES), 6, 2)
+dist_uav = np.linalg.norm(positions - leader.state(t_uav)[:2].T[:, None, None, :] - offsets_a[:, :2], axis=-1)
 worst = dist_uav.max(axis=2)
 reached = {mu4: (float(t_uav[np.flatnonzero(worst[:, k] > 0.5)[-1] + 1]) if worst[-1, k] <= 0.5 else None)
            for k, mu4 in enumerate(MU4_VALUES)}
