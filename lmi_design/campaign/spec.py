@@ -42,7 +42,6 @@ config (a typo is an error, not a silent new key).
 from __future__ import annotations
 
 import math
-import numbers
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -50,6 +49,7 @@ from pathlib import Path
 from typing import Any
 
 from lmi_design.registry import design_names, example_text, get_design
+from stability._checks import finite_number
 from stability.errors import SpecError
 
 __all__ = ["GridAxis", "RandomVary", "BoundCheck", "CampaignSpec", "load_campaign", "RUN_MODES", "MODES",
@@ -61,12 +61,6 @@ DISTRIBUTIONS = ("uniform", "normal", "drop_rows", "drop_entries")
 RELATIONS = ("<=", "<", ">=", ">")
 _SECTIONS = {"campaign", "grid", "random", "check", "simulate"}
 _CAMPAIGN_KEYS = {"name", "design", "example", "base", "run", "seed", "solver", "outputs", "design_once"}
-
-
-def _number(value: Any, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(float(value)):
-        raise SpecError(name, f"expected a finite number, got {value!r}")
-    return float(value)
 
 
 def _text(value: Any, name: str, choices: tuple[str, ...] | None = None) -> str:
@@ -104,7 +98,7 @@ class GridAxis:
             raise SpecError(f"grid[{self.key}].values", f"expected a non-empty list, got {self.values!r}")
         if self.mode != "set":
             for value in self.values:
-                _number(value, f"grid[{self.key}].values")
+                finite_number(value, f"grid[{self.key}].values")
 
     @classmethod
     def from_dict(cls, table: Any, index: int) -> GridAxis:
@@ -119,7 +113,7 @@ class GridAxis:
             spread = table["range"]
             if not isinstance(spread, list) or len(spread) != 3:
                 raise SpecError(f"{where}.range", f"expected [start, stop, num], got {spread!r}")
-            start, stop = _number(spread[0], f"{where}.range[0]"), _number(spread[1], f"{where}.range[1]")
+            start, stop = finite_number(spread[0], f"{where}.range[0]"), finite_number(spread[1], f"{where}.range[1]")
             num = spread[2]
             if isinstance(num, bool) or not isinstance(num, int) or num < 1:
                 raise SpecError(f"{where}.range[2]", f"expected an integer num >= 1, got {num!r}")
@@ -193,7 +187,7 @@ class RandomVary:
                 if not isinstance(value, bool):
                     raise SpecError(f"{where}.{name}", f"expected true or false, got {value!r}")
             else:
-                value = _number(value, f"{where}.{name}")
+                value = finite_number(value, f"{where}.{name}")
             params.append((name, value))
         return cls(key=_text(table.get("key"), f"{where}.key"), distribution=distribution, params=tuple(params),
                    mode=table.get("mode", "set"))
@@ -220,7 +214,7 @@ class BoundCheck:
         _text(self.name, "check.name")
         _text(self.measured, f"check[{self.name}].measured")
         if not isinstance(self.bound, str):
-            object.__setattr__(self, "bound", _number(self.bound, f"check[{self.name}].bound"))
+            object.__setattr__(self, "bound", finite_number(self.bound, f"check[{self.name}].bound"))
         _text(self.relation, f"check[{self.name}].relation", RELATIONS)
 
     def holds(self, measured: float, bound: float) -> bool:
