@@ -67,6 +67,7 @@ from stability.errors import MatrixValidationError
 
 from . import _rational as rat
 from ._enclosure import enclosure_tier
+from ._enclosure_reject import enclosure_reject
 from ._exact_ldl import exact_tier
 from ._float_reject import float_reject
 from ._target import DetailValue, Target, TierOutcome
@@ -83,7 +84,7 @@ __all__ = [
     "prove_positive_definite_enclosure",
 ]
 
-Tier = Literal["float-eigen", "rump-cholesky", "exact-ldl", "input", "rump-cholesky-enclosure"]
+Tier = Literal["float-eigen", "rump-cholesky", "exact-ldl", "input", "rump-cholesky-enclosure", "enclosure-witness"]
 
 
 class Verdict(enum.Enum):
@@ -112,7 +113,7 @@ class DefinitenessProof:
     ----------
     verdict : Verdict
         See :class:`Verdict`.
-    tier : {"float-eigen", "rump-cholesky", "exact-ldl", "input", "rump-cholesky-enclosure"}
+    tier : {"float-eigen", "rump-cholesky", "exact-ldl", "input", "rump-cholesky-enclosure", "enclosure-witness"}
         The tier that decided; for ``INCONCLUSIVE``, the last tier that ran.
     claim : str
         The statement decided, e.g. ``"M ≺ −0.001·I"`` or ``"M ≻ 0"``.
@@ -363,11 +364,18 @@ def _prove_enclosure(T: np.ndarray, Delta: np.ndarray, margin: Any, claim: str) 
             margin_proved=rat.float_down(m), details=details, witness=None,
             message=f"{claim} is proved: {outcome.why}.",
         )
+    rejected = enclosure_reject(T, Delta, m)
+    if rejected.witness is not None:
+        return DefinitenessProof(
+            verdict=Verdict.REFUTED, tier="enclosure-witness", claim=claim, margin_proved=None,
+            details=_details(dict(details), rejected.details), witness=rejected.witness,
+            message=f"{claim} is false: {rejected.why}.",
+        )
     return DefinitenessProof(
         verdict=Verdict.INCONCLUSIVE, tier="rump-cholesky-enclosure", claim=claim, margin_proved=None,
         details=details, witness=None,
-        message=f"{claim} could not be proved from the enclosure ({outcome.note}); only the exact matrix "
-        "can refute it.",
+        message=f"{claim} could not be decided from the enclosure ({outcome.note}; {rejected.note}); "
+        "the exact matrix decides it.",
     )
 
 
@@ -378,9 +386,12 @@ def prove_negative_definite_enclosure(
 
     The tier ``rump-cholesky-enclosure``: Rump's criterion on the (power-of-two
     scaled) ``−M_float − margin·I`` with its diagonal lowered by a rigorous
-    upper bound on ``‖DΔD‖₂`` (see :mod:`lmi_design._enclosure`).  It can
-    only verify: a failure is ``INCONCLUSIVE``, because refuting needs the
-    exact matrix (:func:`prove_negative_definite`).
+    upper bound on ``‖DΔD‖₂`` (see :mod:`lmi_design._enclosure`).  If it
+    fails and the claim is clearly false, the tier ``enclosure-witness``
+    refutes it for every matrix of the enclosure with an eigenvector whose
+    quadratic form is bounded on the wrong side in exact arithmetic
+    (:mod:`lmi_design._enclosure_reject`).  Anything in between is
+    ``INCONCLUSIVE``: the exact matrix decides it (:func:`prove_negative_definite`).
 
     Parameters
     ----------
@@ -395,7 +406,8 @@ def prove_negative_definite_enclosure(
     Returns
     -------
     DefinitenessProof
-        ``VERIFIED`` (tier ``"rump-cholesky-enclosure"``) or ``INCONCLUSIVE``.
+        ``VERIFIED`` (tier ``"rump-cholesky-enclosure"``), ``REFUTED`` (tier
+        ``"enclosure-witness"``, with the witness) or ``INCONCLUSIVE``.
 
     Raises
     ------
@@ -413,6 +425,9 @@ def prove_negative_definite_enclosure(
     (<Verdict.VERIFIED: 'VERIFIED'>, 'rump-cholesky-enclosure')
     >>> prove_negative_definite_enclosure(M, np.full((2, 2), 2.0)).verdict
     <Verdict.INCONCLUSIVE: 'INCONCLUSIVE'>
+    >>> p = prove_negative_definite_enclosure(-M, np.full((2, 2), 1e-3))
+    >>> p.verdict, p.tier
+    (<Verdict.REFUTED: 'REFUTED'>, 'enclosure-witness')
     """
     M, D = _check_enclosure(M_float, Delta)
     claim = f"M ≺ −{_fmt_margin(margin)}·I" if check_margin(margin) else "M ≺ 0"
@@ -424,7 +439,7 @@ def prove_positive_definite_enclosure(
 ) -> DefinitenessProof:
     """Prove ``M ≻ margin·I`` for every symmetric ``M`` with ``|M − M_float| <= Delta``.
 
-    See :func:`prove_negative_definite_enclosure`; never refutes.
+    See :func:`prove_negative_definite_enclosure` (it refutes only a clearly false claim).
 
     Parameters
     ----------

@@ -121,11 +121,12 @@ def verify(certificate: Certificate, *, exact_max_size: int = 150) -> Verificati
     results = []
     for condition in rebuilt.conditions.conditions:
         negative = condition.sense == "negative"
-        # Fast path: float64 evaluation with a rigorous error bound; it can only verify.
+        # Fast path: float64 evaluation with a rigorous error bound; it decides what is clear either
+        # way, and the exact rebuild (tens of seconds for a large LKF) runs only for the rest.
         M_float, delta = evaluate_enclosure(condition, rebuilt.values)
         enclosure = prove_negative_definite_enclosure if negative else prove_positive_definite_enclosure
         proof = enclosure(M_float, delta, margin=0.0)
-        if not proof.is_verified:
+        if proof.verdict is Verdict.INCONCLUSIVE:
             # Exact path: rebuild M exactly and decide (verify or refute).
             matrix = evaluate_exact(condition, rebuilt.values)
             prove = prove_negative_definite if negative else prove_positive_definite

@@ -9,8 +9,8 @@ for the weights.
 The affine minimiser of the corral goes through an SVD of its differences, never through a Gram
 inverse, which squares the conditioning of a thin face.  Wolfe's optimality test is relative to the
 current distance, not to the hull's radius ``R``, yet on thin hulls the algorithm can still stop
-early: a known case (a hull 4.5e-10 thin in space) is off by 5.7e-11
-(``test_thin_polyhedron_found_against_wolfe``).  :mod:`sims.hull`'s ``"auto"`` uses it only where
+early: a known case (a hull 4.5e-10 thin in space) is off by up to 5.7e-11, depending on the
+machine's rounding (``test_thin_polyhedron_found_against_wolfe``).  :mod:`sims.hull`'s ``"auto"`` uses it only where
 ``"facets"`` does not apply and there are too many subsets to enumerate.
 """
 

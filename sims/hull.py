@@ -55,7 +55,8 @@ distance of its proper faces, so this costs at most a small multiple of that.  `
 exactly zero for the points of the hull except those within about ``1e-14·R`` of its boundary
 (vertices included), which get a value of that order.  Wolfe's optimality test is relative to the
 current distance, not to ``R``, yet on thin hulls the algorithm can still stop early: a known case
-(a hull 4.5e-10 thin in space) is off by 5.7e-11 (``test_thin_polyhedron_found_against_wolfe``).
+(a hull 4.5e-10 thin in space) is off by up to 5.7e-11, exact on some machines: where it stops
+depends on the rounding of the machine's floating-point kernels (``test_thin_polyhedron_found_against_wolfe``).
 ``"auto"`` uses it only where ``"facets"`` does not apply and there are too many subsets to
 enumerate.
 """

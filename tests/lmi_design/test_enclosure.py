@@ -3,7 +3,8 @@
 * the exact matrix (evaluate_exact, Fractions) lies in M_float ± Δ entrywise, for random rational
   factors and scales, ill-scaled values (1e-8..1e8) and heavy cancellation;
 * a matrix whose exact λmax is +1e-12 is never VERIFIED by the enclosure tier (and the exact path refutes it);
-* the tier never refutes.
+* the enclosure refutes only what is false for every matrix of the enclosure, the exact one included:
+  its witness is re-checked against the exact matrix.
 """
 
 from fractions import Fraction
@@ -137,16 +138,44 @@ def test_a_tiny_positive_eigenvalue_is_never_verified(n: int) -> None:
     values = {"Lam": lam}
     M, Delta = _assert_inside(condition, values)
     proof = prove_negative_definite_enclosure(M, Delta)
-    assert proof.verdict is Verdict.INCONCLUSIVE and proof.tier == "rump-cholesky-enclosure"
+    assert proof.verdict is not Verdict.VERIFIED
+    if proof.verdict is Verdict.REFUTED:  # 1e-12 is far above this enclosure's width: refuted, rightly
+        exact, v = evaluate_exact(condition, values), [Fraction(x) for x in proof.witness]
+        assert sum(v[i] * exact[i, j] * v[j] for i in range(n) for j in range(n)) >= 0
     # ... also with no radius at all (the float matrix itself is the claim's counterexample)
     assert prove_negative_definite_enclosure(M, np.zeros_like(M)).verdict is not Verdict.VERIFIED
     assert prove_negative_definite(evaluate_exact(condition, values)).verdict is Verdict.REFUTED
 
 
-def test_the_enclosure_tier_never_refutes() -> None:
+def test_the_enclosure_refutes_only_what_the_radius_cannot_save() -> None:
     M = np.diag([-1.0, 1.0])
-    for Delta in (np.zeros((2, 2)), np.full((2, 2), 1e-3), np.full((2, 2), np.inf)):
+    refuted = prove_negative_definite_enclosure(M, np.full((2, 2), 1e-3))
+    assert refuted.verdict is Verdict.REFUTED and refuted.tier == "enclosure-witness"
+    witness = np.array(refuted.witness)
+    assert abs(witness[1]) > 0.99  # the eigenvector of +1
+    # a radius that could make M negative definite (or unknown) refutes nothing
+    for Delta in (np.full((2, 2), 1.5), np.full((2, 2), np.inf)):
         assert prove_negative_definite_enclosure(M, Delta).verdict is Verdict.INCONCLUSIVE
+
+
+def test_enclosure_witnesses_hold_for_the_exact_matrix() -> None:
+    """Random conditions evaluated in float64 with their bound: every enclosure refutation is an exact one."""
+    rng = np.random.default_rng(31)
+    refuted = 0
+    for trial in range(40):
+        n = int(rng.integers(2, 7))
+        condition = MatrixCondition("Phi", n, (Term("X", _rational(rng, (n, n)), _rational(rng, (n, n)), hermitian=True),),
+                                    "negative")
+        values = {"X": rng.standard_normal((n, n)) * 10.0 ** rng.uniform(-3, 3)}
+        M, Delta = _assert_inside(condition, values)
+        proof = prove_negative_definite_enclosure(M, Delta)
+        if proof.verdict is Verdict.REFUTED:
+            refuted += 1
+            exact = evaluate_exact(condition, values)
+            v = [Fraction(x) for x in proof.witness]
+            assert sum(v[i] * exact[i, j] * v[j] for i in range(n) for j in range(n)) >= 0
+            assert prove_negative_definite(exact).verdict is Verdict.REFUTED
+    assert refuted > 10  # He(L X Rᵀ) with random X is mostly indefinite
 
 
 def test_the_radius_is_respected() -> None:

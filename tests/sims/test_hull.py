@@ -460,12 +460,14 @@ THIN_FOR_WOLFE = np.array([
 POINT_FOR_WOLFE = np.array([0.7215952131139812, 1.6375461931741586, 2.3073904216796968])
 
 
-@pytest.mark.parametrize("method", ["enumerate", "facets", pytest.param("wolfe", marks=pytest.mark.xfail(
-    strict=True, reason="known: Wolfe returns 1.1762e-09 here, 5.7e-11 too far (its KKT residual is 4e-17)"))])
-def test_thin_polyhedron_found_against_wolfe(method):
+# The exact methods must find it to rounding; Wolfe's algorithm stops early on this hull by an amount
+# that depends on the machine's floating-point kernels: 5.7e-11 too far on one machine (KKT residual
+# 4e-17), exact on another. What is asserted of it is the documented error (sims.hull), not luck.
+@pytest.mark.parametrize(("method", "tolerance"), [("enumerate", 1e-14), ("facets", 1e-14), ("wolfe", 1e-10)])
+def test_thin_polyhedron_found_against_wolfe(method, tolerance):
     exact = exact_distance(POINT_FOR_WOLFE, THIN_FOR_WOLFE)
     assert exact == pytest.approx(1.1193991274757334e-09, rel=1e-15)
-    assert hull_distance([POINT_FOR_WOLFE], THIN_FOR_WOLFE, method=method)[0] == pytest.approx(exact, abs=1e-14)
+    assert hull_distance([POINT_FOR_WOLFE], THIN_FOR_WOLFE, method=method)[0] == pytest.approx(exact, abs=tolerance)
 
 
 def test_exact_planar_reference_agrees_with_face_enumeration():
