@@ -17,7 +17,7 @@ next to the paper's, ``V(t)`` against the certified residual set and ``T_f,max``
 each faction's distance to its target hull (``conv`` of the leaders for C(1), its mirror for C(2)).
 
 **Integration.** The engine's linearly implicit ROS2 at ``dt = 5e-4`` (recorded every 0.01 s), with
-the law's own high-gain feedback as the stiff Jacobian (:meth:`sims.bipartite_switching._Loop.stiff`).
+the law's own high-gain feedback as the stiff Jacobian (:meth:`sims._bipartite_loop._Loop.stiff`).
 The law (22) is stiff at the start (its gain grows like ``‖w_i‖²`` and like ``Θ_i/e``) and
 discontinuous (``sign φ``): explicit RK4 diverges at the paper's ``dt = 0.01`` within 0.05 s and
 needs ``dt ≈ 5e-5``; ROS2 agrees with RK4 at ``2.5e-5`` to 0.4 % of ``max |p̃|`` at ``5e-4`` and to

@@ -13,6 +13,7 @@ The closed loop that uses them is :mod:`sims.bipartite_switching`.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Callable
@@ -150,12 +151,22 @@ class RBFLayer:
     def activations(self, t: float, inputs: np.ndarray) -> np.ndarray:
         """``δ(x, t)`` for every row of ``inputs`` (shape ``(N, 2n)``); returns ``(N, m)``."""
         low, high = self.bounds(t)
+        return self._gaussians(inputs, low, high, float(self.width(t)))
+
+    def activations_over(self, times: np.ndarray, inputs: np.ndarray) -> np.ndarray:
+        """:meth:`activations` at every sample at once: ``inputs`` ``(T, N, 2n)`` at ``times`` ``(T,)``;
+        returns ``(T, N, m)``, the values :meth:`activations` gives sample by sample."""
+        bounds = np.array([self.bounds(float(t)) for t in times], dtype=float).reshape(-1, 2)
+        width = np.array([float(self.width(float(t))) for t in times])
+        return self._gaussians(inputs, bounds[:, 0, None, None], bounds[:, 1, None, None], width[:, None, None])
+
+    def _gaussians(self, inputs: np.ndarray, low, high, width) -> np.ndarray:
+        # low, high, width: floats, or arrays broadcasting against the (…, N, m) result (one per sample).
         centres = low + (high - low) * self._grid  # linspace(low, high, m): the same value in every coordinate
-        width = float(self.width(t))
         # ‖x − c·1‖² = ‖x‖² − 2c Σx + d c² because a centre has the same value c in all d coordinates:
         # an (N, m) outer computation instead of an (N, m, d) one (this runs at every stage of every step).
-        squared = (np.sum(inputs * inputs, axis=1)[:, None] - 2.0 * np.sum(inputs, axis=1)[:, None] * centres
-                   + inputs.shape[1] * centres * centres)
+        squared = (np.sum(inputs * inputs, axis=-1)[..., None] - 2.0 * np.sum(inputs, axis=-1)[..., None] * centres
+                   + inputs.shape[-1] * centres * centres)
         return np.exp(-np.maximum(squared, 0.0) / (2.0 * width * width))
 
 
@@ -169,6 +180,14 @@ def kang2025_rbf() -> RBFLayer:
     return RBFLayer(neurons=13, bounds=bounds, width=lambda t: (t + 5.0) / (math.sqrt(t) + 1.0))
 
 
+@functools.lru_cache(maxsize=None)
+def _leader_direction(n: int) -> np.ndarray:
+    # built once per dimension: the input is evaluated at every stage of every step
+    direction = np.array([0.3] + [0.4] * (n - 1))
+    direction.setflags(write=False)
+    return direction
+
+
 def kang2025_leader_input(t: float, n: int = 2) -> np.ndarray:
     """``u_0(t) = [0.3 sin(t/2), 0.4 sin(t/2)]`` (kang2025 §4.2), extended by ``0.4 sin(t/2)`` per extra axis."""
-    return np.array([0.3] + [0.4] * (n - 1)) * math.sin(t / 2.0)
+    return _leader_direction(n) * math.sin(t / 2.0)

@@ -42,6 +42,7 @@ from typing import Callable
 import numpy as np
 
 from sims._arrays import state_array
+from sims._bipartite_loop import _Loop, derived_signals
 from sims.bipartite_laws import BipartiteGains, ConventionalGains, RBFLayer
 from sims.engine import SimulationOptions, Trajectory, simulate
 from stability._checks import finite_number
@@ -169,116 +170,6 @@ class BipartiteRun:
     trajectory: Trajectory
 
 
-class _Loop:
-    """The right-hand side, holding the active topology (updated at grid nodes by ``on_step``)."""
-
-    def __init__(self, scenario: BipartiteScenario) -> None:
-        self.scenario = scenario
-        self.index = scenario.topology_index(0.0)
-        agents, n = scenario.p0.shape
-        self.shape = (agents, n)
-        self.N = scenario.n_followers
-        self.m = scenario.rbf.neurons
-        # [L  L_l] per topology: w = [L L_l] p and s = [L L_l] v in one product each.
-        self.rows = tuple(np.hstack(scenario.blocks(k)[:2]) for k in range(len(scenario.topologies)))
-
-    def unpack(self, z: np.ndarray):
-        agents, n = self.shape
-        size = agents * n
-        p = z[:size].reshape(agents, n)
-        v = z[size:2 * size].reshape(agents, n)
-        theta = z[2 * size:].reshape(self.N, self.m, n)
-        return p, v, theta
-
-    def uncertainty(self, p: np.ndarray, v: np.ndarray) -> np.ndarray:
-        s = self.scenario
-        return s.amplitude * v * np.sin(s.frequency * p[:, 1:2])
-
-    def _composite(self, z: np.ndarray):
-        # (16)–(18) on the active topology: w, s and φ = αw + βs (followers' rows).
-        g = self.scenario.gains
-        p, v, theta = self.unpack(z)
-        rows = self.rows[self.index]
-        w, sv = rows @ p, rows @ v
-        return p, v, theta, w, sv, g.alpha * w + g.beta * sv
-
-    def _scale(self, w: np.ndarray, sv: np.ndarray, theta: np.ndarray, phi: np.ndarray) -> np.ndarray:
-        # (Λ_i + Θ_i)/(‖φ_i‖² + e) of (20)–(22) with Remark 7's regularisation, one per follower.
-        g = self.scenario.gains
-        k1, k2, k3, k4, k5, k6 = g.kappa
-        ww, ss = np.sum(w * w, axis=1), np.sum(sv * sv, axis=1)
-        trace = np.sum(theta * theta, axis=(1, 2))
-        Lam = k1 * ww ** g.a + k2 * ss ** g.a + k3 * ww ** g.b + k4 * ss ** g.b
-        Theta = k5 * 2 ** g.a * trace ** g.a + k6 * 2 ** (2 * g.b - 1) * trace ** g.b
-        return (Lam + Theta) / (np.sum(phi * phi, axis=1) + g.regularisation)
-
-    def parts(self, t: float, z: np.ndarray):
-        s, g = self.scenario, self.scenario.gains
-        p, v, theta, w, sv, phi = self._composite(z)
-        N = self.N
-        delta = s.rbf.activations(t, np.hstack([p[:N], v[:N]]))
-        if isinstance(g, ConventionalGains):
-            magnitude, direction = np.abs(phi), np.sign(phi)
-            u = -phi - direction * (g.k1 * magnitude ** g.a + g.k2 * magnitude ** g.b + g.sign_gain)
-            return p, v, u, np.zeros_like(theta), np.zeros_like(phi)
-        estimate = np.matmul(delta[:, None, :], theta)[:, 0, :]
-        u = -phi - self._scale(w, sv, theta, phi)[:, None] * phi - g.sign_gain * np.sign(phi) - estimate
-        theta_dot = g.nu * delta[:, :, None] * phi[:, None, :] - g.rho * theta
-        return p, v, u, theta_dot, estimate
-
-    def feedback_gain(self, z: np.ndarray) -> np.ndarray:
-        """``(N, n)``: ``∂u_ic/∂φ_ic`` of the law, the stiff part of ROS2's ``J`` (see :meth:`stiff`).
-
-        Proposed law (22): ``1 + (Λ_i + Θ_i)/(‖φ_i‖² + e)`` (the gains frozen, as ``J`` may be any
-        matrix); comparison law: ``1 + k1 a |φ|^{a−1} + k2 b |φ|^{b−1}``, capped where ``|φ| → 0``.
-        """
-        g = self.scenario.gains
-        _, _, theta, w, sv, phi = self._composite(z)
-        if isinstance(g, ConventionalGains):
-            magnitude = np.abs(phi) + 1e-3
-            return 1.0 + g.k1 * g.a * magnitude ** (g.a - 1.0) + g.k2 * g.b * magnitude ** (g.b - 1.0)
-        gain = 1.0 + self._scale(w, sv, theta, phi)
-        return np.repeat(gain[:, None], phi.shape[1], axis=1)
-
-    def stiff(self, t: float, z: np.ndarray, h: float):
-        """ROS2's ``solve(b) = (I − hJ)⁻¹ b`` with ``J`` the followers' stiff block: per coordinate ``c``,
-        ``[[0, I], [−α C_c L, −β C_c L]]`` on ``(p_c, v_c)`` with ``C_c = diag(feedback_gain[:, c])``
-        (``u ≈ −C φ``, ``φ = αw + βs``), zero elsewhere — the high-gain feedback of the law."""
-        agents, n = self.shape
-        N, size = self.N, agents * n
-        L = self.scenario.blocks(self.index)[0]
-        gain = self.feedback_gain(z)  # (N, n)
-        W = np.tile(np.eye(2 * N), (n, 1, 1))
-        W[:, :N, N:] -= h * np.eye(N)
-        scaled = gain.T[:, :, None] * L[None, :, :]  # (n, N, N): C_c L
-        W[:, N:, :N] += h * self.scenario.gains.alpha * scaled
-        W[:, N:, N:] += h * self.scenario.gains.beta * scaled
-
-        def solve(b: np.ndarray) -> np.ndarray:
-            out = np.array(b, dtype=float)
-            stacked = np.concatenate([b[:N * n].reshape(N, n), b[size:size + N * n].reshape(N, n)]).T  # (n, 2N)
-            x = np.linalg.solve(W, stacked[:, :, None])[:, :, 0].T  # (2N, n)
-            out[:N * n] = x[:N].ravel()
-            out[size:size + N * n] = x[N:].ravel()
-            return out
-
-        return solve
-
-    def __call__(self, t: float, z: np.ndarray, lookup) -> np.ndarray:
-        p, v, u, theta_dot, _ = self.parts(t, z)
-        N, size = self.N, p.size
-        out = np.empty_like(z)
-        out[:size] = v.ravel()
-        acceleration = out[size:2 * size].reshape(v.shape)
-        acceleration[:N] = self.uncertainty(p[:N], v[:N]) + u
-        acceleration[N:] = self.scenario.leader_input(t)
-        out[2 * size:] = theta_dot.ravel()
-        return out
-
-    def on_step(self, t: float, z: np.ndarray) -> None:
-        self.index = self.scenario.topology_index(t)
-
-
 def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 5e-4, t_end: float = 18.0,
                        record_every: int | None = None, method: str = "ros2",
                        progress: Callable[[float], None] | None = None) -> BipartiteRun:
@@ -293,7 +184,7 @@ def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 5e-4, t_end: 
         The engine's scheme. The law is stiff (its feedback gain grows like ``‖w_i‖²`` and
         ``Θ_i/e``) and discontinuous (``sign φ``): explicit RK4 diverges at the paper's
         ``dt = 0.01`` for the §4 setting and needs ``dt ≈ 5e-5``; ROS2 with the law's own
-        high-gain feedback as ``J`` (:meth:`_Loop.stiff`) is stable at 0.01, and at the default
+        high-gain feedback as ``J`` (:meth:`sims._bipartite_loop._Loop.stiff`) is stable at 0.01, and at the default
         ``5e-4`` agrees with RK4 at ``2.5e-5`` to 0.4 % (``benchmarks/bipartite_integrator.py``).
     t_end : float
         Horizon (kang2025 Table 5: three dwell intervals of 6 s).
@@ -352,31 +243,7 @@ def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 5e-4, t_end: 
                                     "topologies": len(scenario.topologies), "n_followers": N, "n": n})
     if progress is not None:
         progress(1.0)
-    T = trajectory.t.size
-    p = np.empty((T,) + scenario.p0.shape)
-    v = np.empty_like(p)
-    theta = np.empty((T, N, m, n))
-    p_error = np.empty((T, N, n))
-    v_error = np.empty_like(p_error)
-    topology = np.empty(T, dtype=int)
-    uncertainty = np.empty((T, N, n))
-    estimates = np.empty((T, N, n))
-    control = np.empty((T, N, n))
-    with np.errstate(over="ignore", invalid="ignore"):  # a diverged run's last states overflow the powers
-        for k, (t, z) in enumerate(zip(trajectory.t, trajectory.x)):
-            # the topology of [t_k, t_k+1): at a switching node the new one (the engine's convention)
-            loop.index = scenario.topology_index(float(t))
-            pk, vk, uk, _, estimate = loop.parts(float(t), z)
-            p[k], v[k], theta[k] = pk, vk, loop.unpack(z)[2]
-            _, _, Y, weights = scenario.blocks(loop.index)
-            p_error[k] = Y[:, None] * (pk[:N] + weights @ pk[N:])
-            v_error[k] = Y[:, None] * (vk[:N] + weights @ vk[N:])
-            topology[k] = loop.index
-            uncertainty[k] = loop.uncertainty(pk[:N], vk[:N])
-            estimates[k] = estimate
-            control[k] = uk
-    arrays = dict(p=p, v=v, theta=theta, p_error=p_error, v_error=v_error, topology=topology,
-                  uncertainty=uncertainty, estimate=estimates, nn_error=uncertainty - estimates, control=control)
+    arrays = derived_signals(scenario, trajectory.t, trajectory.x)
     for value in arrays.values():
         value.setflags(write=False)
     return BipartiteRun(t=trajectory.t, trajectory=trajectory, **arrays)

@@ -25,8 +25,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sims.engine import SimulationOptions, Trajectory, simulate
-from sims.li2025_uav import Estimator, _derived_leader, _formation_law, _kinematics, _local_errors
-from sims.li2025_ugv import UgvLaw, ugv_acceleration
+from sims.li2025_uav import Estimator, _derived_leader, _formation_law, _frame
+from sims.li2025_ugv import UgvLaw, _plant
+from sims.saturation import saturate
 from stability.errors import SpecError
 from stability.li2025_problem import N_UAV, N_UGV, LiProblem
 from stability.sinusoids import SinusoidBank
@@ -72,6 +73,30 @@ class FormationRun:
     trajectory: Trajectory | None = field(default=None, repr=False)
 
 
+class _TimeSignals:
+    """The loop's functions of time alone: the leader's state, the disturbances, ``cos φ`` and ``sin φ`` of the pitch.
+
+    Kept for the last few times: RK4's two midpoint stages share their time, and a step's last stage
+    is often the next node's time, so half of the evaluations are spared.
+    """
+
+    def __init__(self, problem: LiProblem) -> None:
+        self._leader, self._gains = problem.leader, problem.uav
+        self._uav = SinusoidBank(list(problem.uav_disturbance))
+        self._ugv = SinusoidBank(problem.ugv_disturbance)
+        self._cache: dict[float, tuple] = {}
+
+    def __call__(self, t: float) -> tuple:
+        """``(leader (8,), UAV speed disturbance (6,), UGV disturbance (3, 2), cos φ, sin φ)`` at ``t`` (read only)."""
+        hit = self._cache.get(t)
+        if hit is None:
+            if len(self._cache) >= 4:
+                self._cache.clear()
+            pitch = self._gains.pitch_amplitude * math.exp(-t / self._gains.pitch_time)  # li2025_uav.pitch_profile
+            hit = self._cache[t] = (self._leader.state(t), self._uav(t), self._ugv(t), np.cos(pitch), np.sin(pitch))
+        return hit
+
+
 def simulate_formation(problem: LiProblem, *, controllers: Sequence[str] = CONTROLLERS, t_end: float = 150.0,
                        dt: float = 1e-3, record_every: int = 100,
                        progress: Callable[[str], None] | None = None) -> FormationRun:
@@ -88,52 +113,54 @@ def simulate_formation(problem: LiProblem, *, controllers: Sequence[str] = CONTR
     if unknown or not controllers:
         raise SpecError("controllers", f"expected a non-empty subset of {CONTROLLERS}, got {list(controllers)!r}")
     gains = problem.uav
+    mu = (gains.mu1, gains.mu2, gains.mu3, gains.mu4)
     estimator = Estimator(problem.H, np.array(problem.pinning), np.array(gains.C), np.array(gains.D), gains.m)
     # One batched call of the proposed law serves every controller: the baseline is the proposed law
     # with ϕ̂ held at 0 (its state starts at 0 and its rate is masked), which is exactly UgvLaw("baseline").
     law = UgvLaw(problem, variant="proposed")
     width = law.state_size
     attack_compensated = np.array([name == "proposed" for name in controllers], dtype=float)[:, None, None]
-    uav_disturbance = SinusoidBank(list(problem.uav_disturbance))
-    ugv_disturbance = SinusoidBank(problem.ugv_disturbance)
+    saturation, attack = problem.ugv.saturation, problem.ugv.attack_amplitude
+    signals = _TimeSignals(problem)
     offsets = np.array(problem.uav_offsets)
     n_ctrl = len(controllers)
-    sizes = (_N * 3, N_UAV * 4, n_ctrl * N_UGV * (4 + width))
+    a, b = _N * 3, _N * 3 + N_UAV * 4   # the state's blocks: estimates, UAVs, UGV copies
 
     def unpack(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        a, b = sizes[0], sizes[0] + sizes[1]
-        return x[:a].reshape(_N, 3), x[a:b].reshape(N_UAV, 4), x[b:].reshape(n_ctrl, N_UGV, 4 + width)
+        return (x[..., :a].reshape(x.shape[:-1] + (_N, 3)), x[..., a:b].reshape(x.shape[:-1] + (N_UAV, 4)),
+                x[..., b:].reshape(x.shape[:-1] + (n_ctrl, N_UGV, 4 + width)))
 
     commands = np.zeros((n_ctrl, N_UGV, 2))
 
     def rhs(t: float, x: np.ndarray, lookup: object) -> np.ndarray:
+        leader, uav_push, ugv_push, cos_pitch, sin_pitch = signals(t)
         estimates, uav, ugv = unpack(x)
-        leader = problem.leader.state(t)
-        # the unchecked kernels of sims.li2025_uav: the state is the engine's own float array
+        out = np.empty_like(x)     # fresh: the engine keeps the four RK4 stages
+        out_estimates, out_uav, out_ugv = unpack(out)
+        # the unchecked kernels of sims.li2025_uav and sims.li2025_ugv: the state is the engine's own float array
         estimate_rates, _ = estimator.unchecked_rate(estimates, leader[:3], leader[3:6])
+        out_estimates[:] = estimate_rates
         v_hat, w_hat = _derived_leader(estimate_rates[:N_UAV], estimates[:N_UAV])
-        errors = _local_errors(uav[:, :2], uav[:, 3], estimates[:N_UAV], offsets)
-        v, w = _formation_law(errors, v_hat, w_hat, gains.mu1, gains.mu2, gains.mu3, gains.mu4)
-        v = v + uav_disturbance(t)
-        pitch = gains.pitch_amplitude * math.exp(-t / gains.pitch_time)  # sims.li2025_uav.pitch_profile
-        position_rate, heading_rate = _kinematics(uav[:, 3], v, w, pitch)
-        out_ugv = np.empty_like(ugv)
+        xe, ye, te, cos_heading, sin_heading = _frame(uav[:, :2], uav[:, 3], estimates[:N_UAV], offsets)
+        v, w = _formation_law(xe, ye, te, v_hat, w_hat, *mu)
+        v = v + uav_push
+        planar = v * cos_pitch                     # (8), as sims.li2025_uav.uav_kinematics
+        out_uav[:, 0], out_uav[:, 1], out_uav[:, 2], out_uav[:, 3] = planar * cos_heading, planar * sin_heading, \
+            v * sin_pitch, w
         positions, velocities, adaptive = ugv[..., 0:2], ugv[..., 2:4], ugv[..., 4:]
-        u, signals = law.command(t, positions, velocities, adaptive)
+        u, law_signals = law.unchecked_command(leader, positions, velocities, adaptive)
         commands[:] = u
         out_ugv[..., 0:2] = velocities
-        out_ugv[..., 2:4] = ugv_acceleration(t, positions, velocities, u, saturation=problem.ugv.saturation,
-                                             attack_amplitude=problem.ugv.attack_amplitude) + ugv_disturbance(t)
-        rate = law.adaptation(signals, adaptive)
-        rate[..., 1:] *= attack_compensated
-        out_ugv[..., 4:] = rate
+        out_ugv[..., 2:4] = _plant(positions, velocities, saturate(u, saturation), attack) + ugv_push
+        varsigma_rate, phi_rate = law.unchecked_adaptation(law_signals, adaptive)
+        out_ugv[..., 4] = varsigma_rate
+        out_ugv[..., 5:] = phi_rate * attack_compensated
         # A controller whose command is no longer finite (a pair at R_in: the RPF is infinite; or an
         # overflow of cosh²) is stopped where it is, so that the other controller's run goes on;
         # on_step records when.
-        failed = ~np.isfinite(out_ugv).all(axis=(1, 2))
-        out_ugv[failed] = 0.0
-        return np.concatenate([estimate_rates.ravel(), np.column_stack([position_rate, heading_rate]).ravel(),
-                               out_ugv.ravel()])
+        if not np.isfinite(out_ugv).all():
+            out_ugv[~np.isfinite(out_ugv).all(axis=(1, 2))] = 0.0
+        return out
 
     x0_estimates = np.zeros((_N, 3))
     x0_uav = np.column_stack([np.array(problem.uav_positions), np.array(problem.uav_headings)])
@@ -152,9 +179,11 @@ def simulate_formation(problem: LiProblem, *, controllers: Sequence[str] = CONTR
 
     def on_step(t: float, x: np.ndarray) -> None:
         step = int(round(t / dt))
-        for c, name in enumerate(controllers):
-            if name not in stopped_at and not np.isfinite(commands[c]).all():
-                stopped_at[name] = t
+        # commands hold the last stage's; one reduction in the usual case that all are finite
+        if not np.isfinite(commands).all():
+            for c, name in enumerate(controllers):
+                if name not in stopped_at and not np.isfinite(commands[c]).all():
+                    stopped_at[name] = t
         if step % record_every == 0 or step == steps:
             rhs(t, x, None)  # refreshes the commands at the node
             state["count"] += 1
@@ -169,10 +198,7 @@ def simulate_formation(problem: LiProblem, *, controllers: Sequence[str] = CONTR
     trajectory = simulate(rhs, x0, options=options, on_step=on_step, metadata={"design": "formation-uav-ugv"})
     wall = time.perf_counter() - started
     k = len(trajectory.t)
-    parts = [unpack(row) for row in trajectory.x]
-    estimates = np.array([p[0] for p in parts])
-    uav = np.array([p[1] for p in parts])
-    ugv = np.array([p[2] for p in parts])
+    estimates, uav, ugv = unpack(np.array(trajectory.x))   # a writable copy, batched over the records
     records = {name: UgvRecord(positions=ugv[:, c, :, 0:2], velocities=ugv[:, c, :, 2:4],
                                commands=recorded[:k, c], adaptive=ugv[:, c, :, 4:], stopped_at=stopped_at.get(name))
                for c, name in enumerate(controllers)}

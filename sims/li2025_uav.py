@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike
+from scipy.linalg import get_lapack_funcs
 
 from sims._arrays import sig
 from stability._checks import finite_number
@@ -51,7 +52,7 @@ def _real(name: str, value: ArrayLike) -> np.ndarray:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise SpecError(name, f"expected a real array, got {value!r}") from None
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise SpecError(name, "expected finite values, found NaN or inf")
     return array
 
@@ -71,16 +72,22 @@ def _broadcast(**arrays: tuple[np.ndarray, int]) -> tuple[int, ...]:
     shape: tuple[int, ...] = ()
     for name, (array, core) in arrays.items():
         lead = array.shape[:array.ndim - core]
-        try:
-            shape = np.broadcast_shapes(shape, lead)
-        except ValueError:
-            raise DimensionError(name, f"leading shape {lead} does not broadcast with {shape}") from None
+        # the broadcasting rule on the shape tuples: np.broadcast_shapes costs more than the kernels it guards
+        n = max(len(shape), len(lead))
+        merged = []
+        for a, b in zip((1,) * (n - len(shape)) + shape, (1,) * (n - len(lead)) + lead):
+            if a != b and a != 1 and b != 1:
+                raise DimensionError(name, f"leading shape {lead} does not broadcast with {shape}")
+            merged.append(b if a == 1 else a)
+        shape = tuple(merged)
     return shape
 
 
-def _signed_power(x: np.ndarray, p: float) -> np.ndarray:
+def _signed_power(x: np.ndarray, p: float, magnitude: np.ndarray | None = None) -> np.ndarray:
+    """``sig^p(x)`` with ``sig^0 = sign`` (``magnitude``: ``|x|`` if already at hand)."""
+    value = np.copysign((np.abs(x) if magnitude is None else magnitude) ** p, x)
     # sig(0, 0) would be |0|^0 sign 0 = ±1 in floating point; m = 1 makes p = 0, and sig^0 must be sign.
-    return np.where(x == 0.0, 0.0, sig(x, p))
+    return np.where(x == 0.0, 0.0, value) if p == 0.0 else value
 
 
 def _gains(name: str, value: ArrayLike) -> np.ndarray:
@@ -134,6 +141,9 @@ class Estimator:
     D: Any
     m: float
     _factor: tuple = field(init=False, repr=False)
+    _solve: Any = field(init=False, repr=False)         # LAPACK's potrs for the factor
+    _b: np.ndarray = field(init=False, repr=False)      # pinning as a column
+    _powers: tuple = field(init=False, repr=False)      # 1 − 1/m, 1 + 1/m
 
     def __post_init__(self) -> None:
         H = _real("H", self.H)
@@ -167,6 +177,10 @@ class Estimator:
         object.__setattr__(self, "D", D)
         object.__setattr__(self, "m", m)
         object.__setattr__(self, "_factor", factor)
+        object.__setattr__(self, "_solve", get_lapack_funcs(("potrs",), (factor[0],))[0])
+        object.__setattr__(self, "_b", b[:, None])
+        exponent = 1.0 / m
+        object.__setattr__(self, "_powers", (1.0 - exponent, 1.0 + exponent))
 
     @classmethod
     def from_problem(cls, problem: Any) -> Estimator:
@@ -192,14 +206,21 @@ class Estimator:
         return self.unchecked_rate(x_hat, x0, x0_rate)
 
     def unchecked_rate(self, x_hat: np.ndarray, x0: np.ndarray, x0_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`rate` without the argument checks, for a closed loop's inner evaluations (float arrays)."""
-        e = np.einsum("ij,...jk->...ik", self.H, x_hat) - self.pinning[:, None] * x0[..., None, :]
-        exponent = 1.0 / self.m
-        rhs = (self.pinning[:, None] * x0_rate[..., None, :] - self.C * _signed_power(e, 1.0 - exponent)
-               - self.D * _signed_power(e, 1.0 + exponent))
-        # cho_solve wants the follower axis first: fold the batch and coordinate axes into columns.
+        """:meth:`rate` without the argument checks, for a closed loop's inner evaluations (float arrays).
+
+        Non-finite values pass through (to the integrator's divergence check) instead of raising.
+        """
+        e = self.H @ x_hat - self._b * x0[..., None, :]
+        magnitude = np.abs(e)
+        low, high = self._powers
+        rhs = (self._b * x0_rate[..., None, :] - self.C * _signed_power(e, low, magnitude)
+               - self.D * _signed_power(e, high, magnitude))
+        # potrs is what cho_solve calls, without its checks and batching wrapper (ten times the solve's cost)
+        if rhs.ndim == 2:
+            return self._solve(self._factor[0], rhs, lower=True)[0], e
+        # potrs wants the follower axis first: fold the batch and coordinate axes into columns.
         columns = np.moveaxis(rhs, -2, 0)
-        solved = scipy.linalg.cho_solve(self._factor, columns.reshape(self.n_followers, -1))
+        solved, _ = self._solve(self._factor[0], columns.reshape(self.n_followers, -1), lower=True)
         return np.moveaxis(solved.reshape(columns.shape), 0, -2), e
 
     def settling_times(self) -> tuple[SettlingTime, ...]:
@@ -281,7 +302,8 @@ def uav_kinematics(positions: ArrayLike, headings: ArrayLike, speed: ArrayLike, 
     if shape != p.shape[:-1]:
         raise DimensionError("positions", f"expected leading shape {shape} (broadcast of the inputs), "
                                           f"got {p.shape[:-1]}")
-    theta, v, w, phi = (np.broadcast_to(values[n], shape) for n in ("headings", "speed", "turn_rate", "pitch"))
+    theta, v, w, phi = (values[n] if values[n].shape == shape else np.broadcast_to(values[n], shape)
+                        for n in ("headings", "speed", "turn_rate", "pitch"))
     return _kinematics(theta, v, w, phi)
 
 
@@ -320,11 +342,15 @@ def local_errors(positions_xy: ArrayLike, headings: ArrayLike, estimates: ArrayL
 
 
 def _local_errors(p: np.ndarray, theta: np.ndarray, x_hat: np.ndarray, sigma: np.ndarray) -> np.ndarray:
+    return np.stack(np.broadcast_arrays(*_frame(p, theta, x_hat, sigma)[:3]), axis=-1)
+
+
+def _frame(p: np.ndarray, theta: np.ndarray, x_hat: np.ndarray, sigma: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``x_e, y_e, θ_e`` of (26)–(29), unstacked, then ``cos θ, sin θ``, which the kinematics (8) reuse."""
     zx = p[..., 0] - x_hat[..., 0] - sigma[..., 0]
     zy = p[..., 1] - x_hat[..., 1] - sigma[..., 1]
     c, s = np.cos(theta), np.sin(theta)
-    return np.stack(np.broadcast_arrays(c * zx + s * zy, -s * zx + c * zy,
-                                        _wrap(theta - x_hat[..., 2] - sigma[..., 2])), axis=-1)
+    return c * zx + s * zy, -s * zx + c * zy, _wrap(theta - x_hat[..., 2] - sigma[..., 2]), c, s
 
 
 def _law_gain(name: str, value: float) -> float:
@@ -348,12 +374,11 @@ def formation_law(errors: ArrayLike, v_hat: ArrayLike, w_hat: ArrayLike, *, mu1:
     v_ref, w_ref = _real("v_hat", v_hat), _real("w_hat", w_hat)
     _broadcast(errors=(err, 1), v_hat=(v_ref, 0), w_hat=(w_ref, 0))
     mu1, mu2, mu3, mu4 = (_law_gain(n, g) for n, g in (("mu1", mu1), ("mu2", mu2), ("mu3", mu3), ("mu4", mu4)))
-    return _formation_law(err, v_ref, w_ref, mu1, mu2, mu3, mu4)
+    return _formation_law(err[..., 0], err[..., 1], err[..., 2], v_ref, w_ref, mu1, mu2, mu3, mu4)
 
 
-def _formation_law(err: np.ndarray, v_ref: np.ndarray, w_ref: np.ndarray, mu1: float, mu2: float, mu3: float,
-                   mu4: float) -> tuple[np.ndarray, np.ndarray]:
-    xe, ye, te = err[..., 0], err[..., 1], err[..., 2]
+def _formation_law(xe: np.ndarray, ye: np.ndarray, te: np.ndarray, v_ref: np.ndarray, w_ref: np.ndarray, mu1: float,
+                   mu2: float, mu3: float, mu4: float) -> tuple[np.ndarray, np.ndarray]:
     v = v_ref * np.cos(te) - mu1 * np.tanh(xe)
     # np.sinc(x) = sin(πx)/(πx) is 1 at 0: the removable singularity of sin θ_e/θ_e.
     w = w_ref - mu2 * ye * v_ref * np.sinc(te / np.pi) / (1.0 + xe * xe + ye * ye) - mu3 * sig(te, mu4)

@@ -75,7 +75,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from sims._arrays import sig
-from sims.li2025_ugv_law import (_errors, _gains, _h_slope, _manifold, _matching, _potential, planar)
+from sims.li2025_ugv_law import _errors, _gain, _gains, _h_slope, _manifold, _matching, planar
 from sims.saturation import saturate
 from stability._checks import finite_number
 from stability.errors import DimensionError, SpecError
@@ -123,11 +123,16 @@ def ugv_acceleration(t: float, positions: ArrayLike, velocities: ArrayLike, comm
     if q.ndim > 1 or q.size not in (1, n) or not np.all(np.isfinite(q)):
         raise DimensionError("attacked", f"expected a finite number or {n} numbers q_i, got {attacked!r}")
     applied = u if saturation is None else saturate(u, saturation)
-    with np.errstate(invalid="ignore"):                # sin(inf) is NaN, which is the point
-        acceleration = applied + q.reshape(-1, 1) * amplitude * np.sin(x + v)
+    acceleration = _plant(x, v, applied, q.reshape(-1, 1) * amplitude)
     if disturbance is not None:
         acceleration = acceleration + _disturbance(t, disturbance, n)
     return acceleration
+
+
+def _plant(x: np.ndarray, v: np.ndarray, applied: np.ndarray, attack: Any) -> np.ndarray:
+    """(11) without the disturbance, unchecked: ``applied + attack · sin(x + ẋ)``, ``applied = sat(u)``, ``attack = q_i A``."""
+    with np.errstate(invalid="ignore"):                # sin(inf) is NaN, which is the point
+        return applied + attack * np.sin(x + v)
 
 
 def _disturbance(t: float, disturbance: Sequence[Sequence[Any]], n: int) -> np.ndarray:
@@ -315,14 +320,19 @@ class UgvLaw:
         t = finite_number(t, "t")
         x = planar("positions", positions, N_UGV, finite=False)
         v = planar("velocities", velocities, N_UGV, finite=False)
-        adaptive = self._adaptive(adaptive)
+        return self.unchecked_command(self.problem.leader.state(t), x, v, self._adaptive(adaptive))
+
+    def unchecked_command(self, leader: np.ndarray, x: np.ndarray, v: np.ndarray,
+                          adaptive: np.ndarray) -> tuple[np.ndarray, UgvSignals]:
+        """:meth:`command` without the argument checks, for a closed loop's inner evaluations (float arrays).
+
+        ``leader`` is the leader's state at the time, :meth:`LeaderMotion.state` (8,).
+        """
         gains = self.gains
-        leader = self.problem.leader.state(t)
         # a collision (J = ∞) or cosh² overflow gives inf/NaN, silently: the integrator reports the blow-up
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
             e1, e2 = _errors(x, v, leader[0:2], leader[3:5], self.offsets, self.H)
-            J, J_rate = _potential(x, v, gains.R_in, gains.R_out, gains.rho)
-            g, g_rate = gains.g0 + J.sum(axis=-1), J_rate.sum(axis=-1)
+            g, g_rate = _gain(x, v, gains.g0, gains.R_in, gains.R_out, gains.rho)
             s = _manifold(e1, e2, g, gains)
             phi = adaptive[..., 1:] if self.variant == "proposed" else np.zeros(adaptive.shape[:-1] + (2,))
             rhs = _rhs(e1, e2, s, g, g_rate, adaptive[..., 0], phi, gains)
@@ -333,9 +343,13 @@ class UgvLaw:
         """``d adaptive/dt`` (..., 3, 3): (50) for ``ς̂``, (51) for ``ϕ̂`` (0 for the baseline)."""
         if not isinstance(signals, UgvSignals):
             raise SpecError("signals", f"expected the UgvSignals of command(), got {type(signals).__name__}")
-        adaptive = self._adaptive(adaptive)
+        varsigma_rate, phi_rate = self.unchecked_adaptation(signals, self._adaptive(adaptive))
+        return np.concatenate([varsigma_rate[..., None], phi_rate], axis=-1)
+
+    def unchecked_adaptation(self, signals: UgvSignals, adaptive: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`adaptation` without the checks, as ``(ς̂̇ (..., 3), ϕ̂̇ (..., 3, 2))``."""
         with np.errstate(over="ignore", invalid="ignore"):
             varsigma_rate, phi_rate = _rates(signals.s, signals.e2, adaptive[..., 0], adaptive[..., 1:], self.gains)
         if self.variant == "baseline":
             phi_rate = np.zeros_like(phi_rate)
-        return np.concatenate([varsigma_rate[..., None], phi_rate], axis=-1)
+        return varsigma_rate, phi_rate

@@ -19,6 +19,7 @@ The plant (11), the controller (49), the adaptive laws (50)–(51) and the law o
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from typing import Any
 
@@ -74,26 +75,70 @@ def _gains(gains: Any) -> UgvGains:
 
 
 # ------------------------------------------------------------------------------------------------ RPF (35)
-def _potential(x: np.ndarray, v: np.ndarray | None, R_in: float, R_out: float,
-               rho: float) -> tuple[np.ndarray, np.ndarray | None]:
-    """``J`` (..., N, N) and, when ``v`` is given, ``J̇`` (``nan`` where ``J`` is infinite)."""
-    diff = x[..., :, None, :] - x[..., None, :, :]
+@functools.lru_cache(maxsize=8)
+def _pair_index(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pairs ``i < j`` (two index arrays) and, row ``i``, the pairs holding ``i`` in the order of ``j``."""
+    first, second = np.triu_indices(n, 1)
+    rows = np.array([[k for k in range(first.size) if i in (first[k], second[k])] for i in range(n)], dtype=int)
+    return first, second, rows.reshape(n, n - 1)
+
+
+def _pairs(x: np.ndarray, v: np.ndarray | None, R_in: float, R_out: float,
+           rho: float) -> tuple[np.ndarray, np.ndarray | None]:
+    """``J`` and, when ``v`` is given, ``J̇`` (``nan`` where ``J`` is infinite) of the pairs ``i < j``, (..., P).
+
+    ``J`` is symmetric (and so is ``J̇``, bit for bit), so each pair is computed once.
+    """
+    first, second, _ = _pair_index(x.shape[-2])
+    diff = x[..., first, :] - x[..., second, :]
     w = diff[..., 0] ** 2 + diff[..., 1] ** 2          # d²
     inside = w <= R_in * R_in
     gap = w - R_in * R_in
     reach = np.maximum(R_out * R_out - w, 0.0)         # 0 beyond R_out makes J and J̇ vanish there
-    n = x.shape[-2]
     with np.errstate(divide="ignore", invalid="ignore"):   # gap = 0 only at R_in, overwritten below
         J = np.where(inside, np.inf, rho * reach ** 2 / gap ** 2)
-        J[..., np.arange(n), np.arange(n)] = 0.0       # no self-repulsion: d_ii = 0 is not a collision
         if v is None:
             return J, None
         # dJ/d(d²) = −2ρ(R_out² − d²)(R_out² − R_in²)/(d² − R_in²)³: zero at R_out, hence J is C¹ there
         slope = -2.0 * rho * (R_out * R_out - R_in * R_in) * reach / gap ** 3
-        dv = v[..., :, None, :] - v[..., None, :, :]
+        dv = v[..., first, :] - v[..., second, :]
         rate = np.where(inside, np.nan, 2.0 * slope * (diff[..., 0] * dv[..., 0] + diff[..., 1] * dv[..., 1]))
-    rate[..., np.arange(n), np.arange(n)] = 0.0
     return J, rate
+
+
+def _row_sums(pairs: np.ndarray, n: int) -> np.ndarray:
+    """``Σ_{j≠i}`` of a symmetric zero-diagonal matrix given by its pairs (..., P), (..., n), summed in ``j``'s order."""
+    rows = _pair_index(n)[2]
+    if rows.shape[1] == 0:
+        return np.zeros(pairs.shape[:-1] + (n,))
+    total = pairs[..., rows[:, 0]]
+    for k in range(1, rows.shape[1]):
+        total = total + pairs[..., rows[:, k]]
+    return total
+
+
+def _gain(x: np.ndarray, v: np.ndarray, g0: float, R_in: float, R_out: float,
+          rho: float) -> tuple[np.ndarray, np.ndarray]:
+    """``g_i = g0 + Σ_j J_ij`` and ``ġ_i = Σ_j J̇_ij``, each (..., N)."""
+    J, rate = _pairs(x, v, R_in, R_out, rho)
+    n = x.shape[-2]
+    return g0 + _row_sums(J, n), _row_sums(rate, n)
+
+
+def _potential(x: np.ndarray, v: np.ndarray | None, R_in: float, R_out: float,
+               rho: float) -> tuple[np.ndarray, np.ndarray | None]:
+    """``J`` (..., N, N) and, when ``v`` is given, ``J̇`` (``nan`` where ``J`` is infinite): :func:`_pairs` as matrices."""
+    first, second, _ = _pair_index(x.shape[-2])
+    matrices = []
+    for pairs in _pairs(x, v, R_in, R_out, rho):
+        if pairs is None:
+            matrices.append(None)
+            continue
+        # no self-repulsion: d_ii = 0 is not a collision, the diagonal is 0
+        full = np.zeros(pairs.shape[:-1] + (x.shape[-2], x.shape[-2]))
+        full[..., first, second] = full[..., second, first] = pairs
+        matrices.append(full)
+    return matrices[0], matrices[1]
 
 
 def repulsive_potential(positions: ArrayLike, R_in: float, R_out: float, rho: float) -> np.ndarray:
@@ -142,8 +187,7 @@ def manifold_gain(positions: ArrayLike, velocities: ArrayLike, *, g0: float, R_i
     x, v = planar("positions", positions), planar("velocities", velocities)
     _matching(("positions", "velocities"), (x, v))
     g0 = finite_number(g0, "g0", low=0.0)
-    J, rate = _potential(x, v, *_radii(R_in, R_out, rho))
-    return g0 + J.sum(axis=-1), rate.sum(axis=-1)
+    return _gain(x, v, g0, *_radii(R_in, R_out, rho))
 
 
 # ------------------------------------------------------------------------------------------------ h (41), ν2 (45)

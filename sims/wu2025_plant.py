@@ -23,10 +23,51 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from sims.saturation import saturate
+from stability._checks import finite_number
 from stability.errors import DimensionError
 from stability.wu2025_parameters import AttitudeModel, SinusoidSum
 
-__all__ = ["coupling", "attitude_acceleration", "leader_signals"]
+__all__ = ["coupling", "attitude_acceleration", "leader_signals", "AttitudePlant"]
+
+
+class AttitudePlant:
+    """(2)–(3) for one model and saturation, constants precomputed: what the loop calls at every stage.
+
+    Examples
+    --------
+    >>> from stability.wu2025_parameters import WU2025_MODEL
+    >>> plant = AttitudePlant(WU2025_MODEL, 50.0)
+    >>> rates = np.zeros(3)
+    >>> plant.acceleration(rates, plant.saturate(np.array([80.0, -1.0, 0.0])), plant.disturbance(np.array([0.0]))[0])
+    array([50.3, -1. ,  0.3])
+    """
+
+    def __init__(self, model: AttitudeModel, saturation: float) -> None:
+        self.model = model
+        self.saturation = finite_number(saturation, "saturation", low=0.0)
+        ox, oy, oz = model.inertia
+        # F_α = L̇_β L̇_γ (O_β − O_γ)/O_α − Q_α L̇_α/O_α with (α, β, γ) cyclic: one gather per factor
+        self._left, self._right = np.array([1, 0, 0]), np.array([2, 2, 1])
+        self._gyro = np.array([oy - oz, oz - ox, ox - oy])
+        self._inertia = np.array(model.inertia)
+        self._damping = np.array(model.damping)
+
+    def coupling(self, rates: np.ndarray) -> np.ndarray:
+        """``F(L_2)``, rates (..., 3) (no validation: see :func:`coupling`)."""
+        gyro = rates[..., self._left] * rates[..., self._right] * self._gyro / self._inertia
+        return gyro - self._damping * rates / self._inertia
+
+    def saturate(self, command: np.ndarray) -> np.ndarray:
+        """``sat(ϵ)`` (3); the loop calls it once per step, the held command being constant in between."""
+        return np.clip(command, -self.saturation, self.saturation)
+
+    def disturbance(self, times: np.ndarray) -> np.ndarray:
+        """``W(t)``, (K, 3) for times (K,)."""
+        return np.stack([w(times) for w in self.model.disturbance], axis=-1)
+
+    def acceleration(self, rates: np.ndarray, saturated: np.ndarray, disturbance: np.ndarray) -> np.ndarray:
+        """``L̈ = F(L_2) + sat(ϵ) + W`` from the saturated command and ``W(t)``."""
+        return self.coupling(rates) + saturated + disturbance
 
 
 def coupling(model: AttitudeModel, rates: ArrayLike) -> np.ndarray:
@@ -41,11 +82,7 @@ def coupling(model: AttitudeModel, rates: ArrayLike) -> np.ndarray:
     rates = np.asarray(rates, dtype=float)
     if rates.shape[-1:] != (3,):
         raise DimensionError("rates", f"expected shape (..., 3) (φ̇, θ̇, ψ̇ last), got {rates.shape}")
-    ox, oy, oz = model.inertia
-    p, q, r = rates[..., 0], rates[..., 1], rates[..., 2]
-    damping = np.asarray(model.damping)
-    gyro = np.stack([q * r * (oy - oz) / ox, p * r * (oz - ox) / oy, p * q * (ox - oy) / oz], axis=-1)
-    return gyro - damping * rates / np.array(model.inertia)
+    return AttitudePlant(model, 1.0).coupling(rates)
 
 
 def attitude_acceleration(model: AttitudeModel, t: float, rates: ArrayLike, command: ArrayLike,

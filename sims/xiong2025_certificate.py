@@ -21,17 +21,18 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 from sims.record import stderr_progress, write_run
 import numpy as np
 
+from sims.xiong2025_controller import Compensation
 from sims.xiong2025_loop import COMPENSATIONS, ConsensusRun, ConsensusSetting, simulate_consensus
 from sims.xiong2025_metrics import TRACKING_THRESHOLD, consensus_metrics, paper_comparison
 from stability.errors import SpecError
 from stability.xiong2025_example import Xiong2025Parameters
 
-__all__ = ["ConsensusResult", "DEFAULT_DT", "DEFAULT_DT_OBSERVER", "DEFAULT_T_END", "setting_from_certificate", "summary",
+__all__ = ["CONTROLLERS", "ConsensusResult", "DEFAULT_DT", "DEFAULT_DT_OBSERVER", "DEFAULT_T_END", "setting_from_certificate", "summary",
            "setting_from_spec",
            "simulate_certificate"]
 
@@ -43,6 +44,8 @@ DEFAULT_DT_OBSERVER = 5e-5
 #: Horizon [s] (the paper's figures show 10 s).
 DEFAULT_T_END = 10.0
 _RECORD_STEP = 0.01
+#: The four compensations of §4, by name (``simulate_certificate``'s default).
+CONTROLLERS = tuple(c.value for c in COMPENSATIONS)
 
 
 @dataclass(frozen=True)
@@ -87,7 +90,7 @@ def setting_from_certificate(certificate: Any) -> ConsensusSetting:
 
 
 def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None = None, t_end: float | None = None,
-                         progress: bool = False) -> ConsensusResult:
+                         progress: bool = False, controllers: Sequence[str] = CONTROLLERS) -> ConsensusResult:
     """Simulate a ``consensus-asde`` certificate with the four controllers; write metrics and figures.
 
     Parameters
@@ -100,19 +103,33 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
         Horizon; default the certificate's ``[simulation] t_end``, else :data:`DEFAULT_T_END`.
     progress : bool
         Progress on stderr.
+    controllers : sequence of str
+        The compensations run side by side (default all four, :data:`CONTROLLERS`); a campaign
+        that checks only the DFTO, which does not depend on the followers, may run one. The
+        paper's comparisons between controllers are reported only when more than one ran.
 
     Returns
     -------
     ConsensusResult
+
+    Raises
+    ------
+    SpecError
+        A certificate of another design, or an unknown or repeated controller.
     """
     from sims.xiong2025_plots import plot_all
+
+    names = tuple(controllers) if not isinstance(controllers, str) else (controllers,)
+    if not names or len(set(names)) != len(names) or not set(names) <= set(CONTROLLERS):
+        raise SpecError("controllers", f"expected distinct names among {list(CONTROLLERS)}, got {list(names)}")
+    compensations = tuple(Compensation(name) for name in names)
 
     setting = setting_from_certificate(certificate)
     table = certificate.problem.get("simulation", {})
     horizon = float(t_end if t_end is not None else table.get("t_end", DEFAULT_T_END))
     dt = float(table.get("dt", DEFAULT_DT))
     dt_observer = float(table.get("dt_observer", DEFAULT_DT_OBSERVER))
-    run = simulate_consensus(setting, COMPENSATIONS, dt=dt, dt_observer=dt_observer, t_end=horizon,
+    run = simulate_consensus(setting, compensations, dt=dt, dt_observer=dt_observer, t_end=horizon,
                              record_dt=_RECORD_STEP, progress=stderr_progress(progress))
     measured = consensus_metrics(run, threshold=TRACKING_THRESHOLD)
     bound = certificate.bounds.get("T_o")
@@ -131,7 +148,8 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     if out_dir is not None:
         paths = write_run(out_dir, trajectory=run.trajectory, metrics=metrics,
                           certificate_digest=certificate.digest)
-        paths += tuple(plot_all(run, Path(out_dir), metrics=measured, bound=bound))
+        paths += tuple(plot_all(run, Path(out_dir), metrics=measured, bound=bound,
+                                compensation="asde" if "asde" in names else names[0]))
     return ConsensusResult(run, metrics, paths)
 
 

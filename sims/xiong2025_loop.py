@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sims import xiong2025_plant as plant
+from sims._xiong2025_stage1 import stage1_rhs
 from sims.engine import SimulationOptions, Trajectory, simulate
 from sims.xiong2025_controller import Compensation, ControllerGains, control, initial_filter_state
 from sims.xiong2025_observers import DFTO, FTDO, DFTOGains, ftdo_initial
@@ -254,18 +255,9 @@ def simulate_observer(setting: ConsensusSetting, *, dt: float = 2e-5, t_end: flo
     if setting.scenario == 2:
         _steps(3.5, dt, "dt", "the step time 3.5")
     arm, n = setting.arm, setting.n_followers
-    observer = DFTO(setting.adjacency, setting.pinning, setting.dfto_gains, setting.gamma_sum)
-    zero_input = np.zeros(n)
     x0, _, xhat = setting.initial_state()
-
-    def rhs(t: float, y: np.ndarray, lookup: object) -> np.ndarray:
-        leader, r = y[:3], y[3]
-        u0 = plant.leader_input(leader, setting.reference(t, r), arm)
-        r_dot = plant.command_filter_rhs(r, t) if setting.scenario == 2 else 0.0
-        xhat = y[4:].reshape(n, 3)
-        # the model term at u = 0: the last channel has f_0n only (the followers do not know u_0)
-        estimates = observer.rhs_model(xhat, leader, plant.model(xhat, zero_input, arm))
-        return np.concatenate([plant.leader_rhs(leader, u0, arm), [r_dot], estimates.ravel()])
+    # composed from the validating public functions, an evaluation took 0.7 ms (sims._xiong2025_stage1)
+    rhs = stage1_rhs(setting)
 
     if progress:
         progress(f"leader and DFTO: RK4, dt = {dt:g} s, t_end = {t_end:g} s")

@@ -192,11 +192,14 @@ def paper_comparison(metrics: ConsensusMetrics, *, bound_T_o: float | None = Non
          "paper": PAPER_CLAIMS["tracking_convergence_time"],
          "holds": bool(asde and asde.tracking_convergence_time is not None
                        and asde.tracking_convergence_time <= PAPER_CLAIMS["tracking_convergence_time"])},
-        {"quantity": "all controllers converge", "ours": all(v is not None for v in times), "paper": True,
-         "holds": all(v is not None for v in times)},
-        {"quantity": "lowest total ITAE", "ours": metrics.lowest_itae, "paper": PAPER_CLAIMS["lowest_itae"],
-         "holds": metrics.lowest_itae == PAPER_CLAIMS["lowest_itae"]},
     ]
+    if len(metrics.controllers) > 1:  # comparisons between controllers (of those that ran)
+        rows += [
+            {"quantity": "all controllers converge", "ours": all(v is not None for v in times), "paper": True,
+             "holds": all(v is not None for v in times)},
+            {"quantity": "lowest total ITAE", "ours": metrics.lowest_itae, "paper": PAPER_CLAIMS["lowest_itae"],
+             "holds": metrics.lowest_itae == PAPER_CLAIMS["lowest_itae"]},
+        ]
     if bound_T_o is not None:
         rows.append({"quantity": "DFTO time / T_o (Theorem 1 bound)", "ours": None if dfto is None else dfto / bound_T_o,
                      "paper": None, "holds": dfto is not None and dfto <= bound_T_o})

@@ -60,3 +60,22 @@ def test_cli_simulate_writes_the_run_and_reports_progress(certificate, tmp_path,
     payload = json.loads(captured.out)
     assert payload["metrics"]["t_end"] == 0.2 and set(payload["metrics"]) >= {"asde", "acdn", "cdn", "nbcdc"}
     assert "leader and DFTO" in captured.err and "followers" in captured.err
+
+
+def test_one_controller_gives_the_same_dfto_and_that_controllers_numbers(certificate):
+    """The DFTO does not depend on the followers: a run of ASDE alone (what the Monte Carlo campaign
+    runs) has the full run's DFTO time and ASDE's own numbers, and no between-controller claims."""
+    full = simulate_certificate(certificate, t_end=0.2).metrics
+    alone = simulate_certificate(certificate, t_end=0.2, controllers=["asde"]).metrics
+    assert "acdn" not in alone and alone["asde"]["itae"] == pytest.approx(full["asde"]["itae"], rel=1e-12)
+    assert alone["dfto_convergence_time"] == full["dfto_convergence_time"]
+    assert alone["dfto_final_error"] == full["dfto_final_error"]
+    quantities = [row["quantity"] for row in alone["paper_comparison"]]
+    assert "lowest total ITAE" not in quantities and "lowest total ITAE" in [
+        row["quantity"] for row in full["paper_comparison"]]
+
+
+@pytest.mark.parametrize("controllers", [[], ["asde", "asde"], ["pid"]])
+def test_bad_controllers_are_named(certificate, controllers):
+    with pytest.raises(SpecError, match="controllers"):
+        simulate_certificate(certificate, t_end=0.1, controllers=controllers)

@@ -57,6 +57,29 @@ def monolithic(setting, compensation, *, dt, t_end):
 
 
 @pytest.mark.parametrize("scenario", [1, 2])
+@pytest.mark.parametrize("gamma_sum", ["network", "local"])
+def test_lean_stage1_rhs_is_the_composed_one(scenario, gamma_sum):
+    """sims._xiong2025_stage1 against the public functions it inlines, at random states and times."""
+    from sims._xiong2025_stage1 import stage1_rhs
+
+    setting = ConsensusSetting(scenario=scenario, initial="b", gamma_sum=gamma_sum)
+    arm = setting.arm
+    observer = DFTO(setting.adjacency, setting.pinning, setting.dfto_gains, gamma_sum)
+    f0, g0 = plant.leader_functions(arm)
+    rhs = stage1_rhs(setting)
+    rng = np.random.default_rng(scenario)
+    for t in rng.uniform(0.0, 10.0, 20):
+        y = rng.normal(scale=3.0, size=19)
+        leader, r = y[:3], y[3]
+        u0 = plant.leader_input(leader, setting.reference(t, r), arm)
+        expected = np.concatenate([plant.leader_rhs(leader, u0, arm),
+                                   [plant.command_filter_rhs(r, t) if scenario == 2 else 0.0],
+                                   observer.rhs(y[4:].reshape(5, 3), leader, f0, g0).ravel()])
+        scale = np.abs(expected).max()
+        np.testing.assert_allclose(rhs(t, y, None), expected, rtol=1e-13, atol=1e-13 * scale)
+
+
+@pytest.mark.parametrize("scenario", [1, 2])
 def test_cascade_agrees_with_a_monolithic_integration(scenario):
     # Same RK4 step for the leader and the DFTO in both: the DFTO does not depend on the followers,
     # so the cascade's stage 1 is the monolithic run's; the followers differ by their step only.
