@@ -213,6 +213,7 @@ def test_same_seeds_give_the_same_rows():
 
 # --- whole campaigns through Dask ------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_small_campaign_end_to_end_through_the_local_default(tmp_path, capsys):
     path = write_campaign(tmp_path, DELAY_GRID)
     out = tmp_path / "results"
@@ -250,6 +251,7 @@ def test_a_failing_point_is_recorded_and_the_rest_completes(tmp_path):
     assert rows[3.0]["bounds.estimator_time"] == "3.1416"
 
 
+@pytest.mark.slow
 def test_resume_after_a_kill_loses_nothing_and_repeats_nothing(tmp_path):
     table = {"campaign": {"name": "kill", "design": "delay-stability", "run": "design"},
              "grid": [{"key": "system.h", "range": [0.5, 6.0, 40]}]}
@@ -333,6 +335,7 @@ def test_a_separate_scheduler_with_two_workers_and_a_lost_worker(tmp_path, loopb
     assert "tcp://127.0.0.1" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_monte_carlo_checks_and_the_loud_violation(tmp_path, capsys):
     # formation-uav-ugv's estimator bound T_s against the simulation's measured time, over random
     # UGV starts; a second, deliberately false "bound" of 1 s must be reported as violated.

@@ -631,6 +631,7 @@ def rational_symmetric(draw: st.DrawFn) -> np.ndarray:
     return M + E * eps - np.eye(n, dtype=object) * draw(st.sampled_from([0, Fraction(1, 10**9), 1]))
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(M=rational_symmetric(), margin=st.sampled_from([Fraction(0), Fraction(1, 1000), Fraction(1, 3)]))
 def test_property_rational(M: np.ndarray, margin: Fraction) -> None:

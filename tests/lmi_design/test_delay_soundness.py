@@ -28,6 +28,7 @@ def delay_systems(draw):
     return A0, A1
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(system=delay_systems(), factor=st.floats(min_value=1.02, max_value=3.0), order=st.sampled_from([0, 1, 2]))
 def test_no_certificate_above_the_exact_margin(system, factor: float, order: int) -> None:

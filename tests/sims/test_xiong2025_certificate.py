@@ -23,6 +23,7 @@ def certificate():
     return consensus_asde.design(consensus_asde.ConsensusAsdeSpec.from_dict({**config, "simulation": SHORT}))
 
 
+@pytest.mark.slow
 def test_metrics_have_the_issues_keys_and_the_files_are_written(certificate, tmp_path):
     result = simulate_certificate(certificate, out_dir=tmp_path)
     metrics = json.loads((tmp_path / "metrics.json").read_text())
@@ -49,6 +50,7 @@ def test_the_setting_is_the_certificates(certificate):
         setting_from_certificate(other)
 
 
+@pytest.mark.slow
 def test_cli_simulate_writes_the_run_and_reports_progress(certificate, tmp_path, capsys):
     from lmi_design.certificate import write_certificate
 

@@ -79,6 +79,7 @@ def test_lean_stage1_rhs_is_the_composed_one(scenario, gamma_sum):
         np.testing.assert_allclose(rhs(t, y, None), expected, rtol=1e-13, atol=1e-13 * scale)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scenario", [1, 2])
 def test_cascade_agrees_with_a_monolithic_integration(scenario):
     # Same RK4 step for the leader and the DFTO in both: the DFTO does not depend on the followers,

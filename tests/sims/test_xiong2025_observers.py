@@ -113,6 +113,7 @@ def _settle(t, err, threshold):
     return 0.0 if above.size == 0 else (math.inf if above[-1] + 1 == t.size else float(t[above[-1] + 1]))
 
 
+@pytest.mark.slow
 def test_dfto_converges_from_errors_over_four_decades_and_each_channel_v_decreases():
     # Channels that do not interact (f0 = g0 = 0): Theorem 1's per-channel inequality
     # V̇_k ≤ −εV_k^{3/4} − εV_k^{5/4} holds, so each V_k must decrease and settle within πμ/ε.

@@ -272,6 +272,7 @@ def test_margin_brackets_spectral_sign_change(system: tuple[np.ndarray, np.ndarr
     assert abs(abs(roots.roots[0].imag) - res.omega) < 1e-6 * (1 + res.omega)
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
 @given(stable_systems())
 def test_exact_method_agrees_with_independent_scan(system: tuple[np.ndarray, np.ndarray]) -> None:

@@ -512,6 +512,7 @@ def test_switched_bound_with_many_jumps(case: dict[str, float], chi: float, d4: 
     seed=st.integers(0, 2**16),
     spread=st.sampled_from([0.0, 0.3, 2.0]),
 )
+@pytest.mark.slow
 def test_switched_bound_hypothesis(c: dict[str, float], slack: float, chi: float, d4: float, log_v0: float,
                                    seed: int, spread: float) -> None:
     Tc = math.log(c["mu"]) / c["d1"] * (1 + slack) + 1e-3
