@@ -77,7 +77,8 @@ class _TimeSignals:
     """The loop's functions of time alone: the leader's state, the disturbances, ``cos φ`` and ``sin φ`` of the pitch.
 
     Kept for the last few times: RK4's two midpoint stages share their time, and a step's last stage
-    is often the next node's time, so half of the evaluations are spared.
+    is often the next node's time (``t + dt == (k + 1) dt`` in floating point), so up to half of the
+    evaluations are spared.
     """
 
     def __init__(self, problem: LiProblem) -> None:
@@ -93,8 +94,86 @@ class _TimeSignals:
             if len(self._cache) >= 4:
                 self._cache.clear()
             pitch = self._gains.pitch_amplitude * math.exp(-t / self._gains.pitch_time)  # li2025_uav.pitch_profile
-            hit = self._cache[t] = (self._leader.state(t), self._uav(t), self._ugv(t), np.cos(pitch), np.sin(pitch))
+            arrays = (self._leader.state(t), self._uav(t), self._ugv(t))
+            for array in arrays:
+                array.setflags(write=False)                # shared by the evaluations at t
+            hit = self._cache[t] = (*arrays, np.cos(pitch), np.sin(pitch))
         return hit
+
+
+class _RightHandSide:
+    """The loop's ``ẋ = f(t, x)``: the estimator, the UAVs and the UGV copies through the unchecked kernels.
+
+    Those are the public functions' formulas in the same order, so the derivative is theirs bit for
+    bit (tests/sims/test_li2025_loop.py), at about half the cost: no argument checks, the pieces the
+    laws share computed once, contiguous arrays for the many small numpy calls, the functions of time
+    kept per time (:class:`_TimeSignals`).
+
+    Attributes
+    ----------
+    commands : (n_ctrl, 3, 2) numpy.ndarray
+        The unsaturated UGV commands of the last evaluation.
+    """
+
+    def __init__(self, problem: LiProblem, controllers: Sequence[str]) -> None:
+        gains = problem.uav
+        self._mu = (gains.mu1, gains.mu2, gains.mu3, gains.mu4)
+        self._estimator = Estimator(problem.H, np.array(problem.pinning), np.array(gains.C), np.array(gains.D),
+                                    gains.m)
+        # One batched call of the proposed law serves every controller: the baseline is the proposed law
+        # with ϕ̂ held at 0 (its state starts at 0 and its rate is masked), which is exactly UgvLaw("baseline").
+        self.law = UgvLaw(problem, variant="proposed")
+        self._attack_compensated = np.array([name == "proposed" for name in controllers],
+                                            dtype=float)[:, None, None]
+        self._saturation, self._attack = problem.ugv.saturation, problem.ugv.attack_amplitude
+        self._signals = _TimeSignals(problem)
+        self._offsets = np.asfortranarray(problem.uav_offsets, dtype=float)
+        self._blocks = (_N * 3, _N * 3 + N_UAV * 4, (len(controllers), N_UGV, 4 + self.law.state_size))
+        self.commands = np.zeros((len(controllers), N_UGV, 2))
+
+    def unpack(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Views of the estimates (..., 9, 3), the UAVs (..., 6, 4) and the UGV copies (..., n_ctrl, 3, 7) in ``x``."""
+        a, b, ugv_shape = self._blocks
+        lead = x.shape[:-1]
+        return x[..., :a].reshape(lead + (_N, 3)), x[..., a:b].reshape(lead + (N_UAV, 4)), \
+            x[..., b:].reshape(lead + ugv_shape)
+
+    def __call__(self, t: float, x: np.ndarray, lookup: object = None) -> np.ndarray:
+        """``ẋ`` at ``(t, x)``, a new array; the commands are left in :attr:`commands`."""
+        leader, uav_push, ugv_push, cos_pitch, sin_pitch = self._signals(t)
+        estimates, uav, ugv = self.unpack(x)
+        out = np.empty_like(x)     # fresh: the engine keeps the four RK4 stages
+        out_estimates, out_uav, out_ugv = self.unpack(out)
+        estimate_rates, _ = self._estimator.unchecked_rate(estimates, leader[:3], leader[3:6])
+        out_estimates[:] = estimate_rates
+        # The UAV kernels work column by column (x, y, θ of all agents): column-major copies make the
+        # columns contiguous, which halves the cost of each small numpy call (potrs' solution is column-major).
+        uav_columns, estimate_columns = np.asfortranarray(uav), np.asfortranarray(estimates[:N_UAV])
+        v_hat, w_hat = _derived_leader(estimate_rates[:N_UAV], estimate_columns)
+        xe, ye, te, cos_heading, sin_heading = _frame(uav_columns[:, :2], uav_columns[:, 3], estimate_columns,
+                                                      self._offsets)
+        v, w = _formation_law(xe, ye, te, v_hat, w_hat, *self._mu)
+        v = v + uav_push
+        planar = v * cos_pitch                     # (8), as sims.li2025_uav.uav_kinematics
+        out_uav[:, 0], out_uav[:, 1], out_uav[:, 2] = planar * cos_heading, planar * sin_heading, v * sin_pitch
+        out_uav[:, 3] = w
+        # contiguous copies of the UGV blocks, for the same reason
+        positions = np.ascontiguousarray(ugv[..., 0:2])
+        velocities = np.ascontiguousarray(ugv[..., 2:4])
+        adaptive = np.ascontiguousarray(ugv[..., 4:])
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # a collision's inf/NaN: see below
+            u, _, varsigma_rate, phi_rate = self.law.unchecked_step(leader, positions, velocities, adaptive)
+            self.commands[:] = u
+            out_ugv[..., 0:2] = velocities
+            out_ugv[..., 2:4] = _plant(positions, velocities, saturate(u, self._saturation), self._attack) + ugv_push
+            out_ugv[..., 4] = varsigma_rate
+            out_ugv[..., 5:] = phi_rate * self._attack_compensated
+        # A controller whose command is no longer finite (a pair at R_in: the RPF is infinite; or an
+        # overflow of cosh²) is stopped where it is, so that the other controller's run goes on;
+        # simulate_formation's on_step records when.
+        if not np.isfinite(out_ugv).all():
+            out_ugv[~np.isfinite(out_ugv).all(axis=(1, 2))] = 0.0
+        return out
 
 
 def simulate_formation(problem: LiProblem, *, controllers: Sequence[str] = CONTROLLERS, t_end: float = 150.0,
@@ -112,55 +191,8 @@ def simulate_formation(problem: LiProblem, *, controllers: Sequence[str] = CONTR
     unknown = [c for c in controllers if c not in CONTROLLERS]
     if unknown or not controllers:
         raise SpecError("controllers", f"expected a non-empty subset of {CONTROLLERS}, got {list(controllers)!r}")
-    gains = problem.uav
-    mu = (gains.mu1, gains.mu2, gains.mu3, gains.mu4)
-    estimator = Estimator(problem.H, np.array(problem.pinning), np.array(gains.C), np.array(gains.D), gains.m)
-    # One batched call of the proposed law serves every controller: the baseline is the proposed law
-    # with ϕ̂ held at 0 (its state starts at 0 and its rate is masked), which is exactly UgvLaw("baseline").
-    law = UgvLaw(problem, variant="proposed")
-    width = law.state_size
-    attack_compensated = np.array([name == "proposed" for name in controllers], dtype=float)[:, None, None]
-    saturation, attack = problem.ugv.saturation, problem.ugv.attack_amplitude
-    signals = _TimeSignals(problem)
-    offsets = np.array(problem.uav_offsets)
-    n_ctrl = len(controllers)
-    a, b = _N * 3, _N * 3 + N_UAV * 4   # the state's blocks: estimates, UAVs, UGV copies
-
-    def unpack(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return (x[..., :a].reshape(x.shape[:-1] + (_N, 3)), x[..., a:b].reshape(x.shape[:-1] + (N_UAV, 4)),
-                x[..., b:].reshape(x.shape[:-1] + (n_ctrl, N_UGV, 4 + width)))
-
-    commands = np.zeros((n_ctrl, N_UGV, 2))
-
-    def rhs(t: float, x: np.ndarray, lookup: object) -> np.ndarray:
-        leader, uav_push, ugv_push, cos_pitch, sin_pitch = signals(t)
-        estimates, uav, ugv = unpack(x)
-        out = np.empty_like(x)     # fresh: the engine keeps the four RK4 stages
-        out_estimates, out_uav, out_ugv = unpack(out)
-        # the unchecked kernels of sims.li2025_uav and sims.li2025_ugv: the state is the engine's own float array
-        estimate_rates, _ = estimator.unchecked_rate(estimates, leader[:3], leader[3:6])
-        out_estimates[:] = estimate_rates
-        v_hat, w_hat = _derived_leader(estimate_rates[:N_UAV], estimates[:N_UAV])
-        xe, ye, te, cos_heading, sin_heading = _frame(uav[:, :2], uav[:, 3], estimates[:N_UAV], offsets)
-        v, w = _formation_law(xe, ye, te, v_hat, w_hat, *mu)
-        v = v + uav_push
-        planar = v * cos_pitch                     # (8), as sims.li2025_uav.uav_kinematics
-        out_uav[:, 0], out_uav[:, 1], out_uav[:, 2], out_uav[:, 3] = planar * cos_heading, planar * sin_heading, \
-            v * sin_pitch, w
-        positions, velocities, adaptive = ugv[..., 0:2], ugv[..., 2:4], ugv[..., 4:]
-        u, law_signals = law.unchecked_command(leader, positions, velocities, adaptive)
-        commands[:] = u
-        out_ugv[..., 0:2] = velocities
-        out_ugv[..., 2:4] = _plant(positions, velocities, saturate(u, saturation), attack) + ugv_push
-        varsigma_rate, phi_rate = law.unchecked_adaptation(law_signals, adaptive)
-        out_ugv[..., 4] = varsigma_rate
-        out_ugv[..., 5:] = phi_rate * attack_compensated
-        # A controller whose command is no longer finite (a pair at R_in: the RPF is infinite; or an
-        # overflow of cosh²) is stopped where it is, so that the other controller's run goes on;
-        # on_step records when.
-        if not np.isfinite(out_ugv).all():
-            out_ugv[~np.isfinite(out_ugv).all(axis=(1, 2))] = 0.0
-        return out
+    rhs = _RightHandSide(problem, controllers)
+    commands, width, n_ctrl = rhs.commands, rhs.law.state_size, len(controllers)
 
     x0_estimates = np.zeros((_N, 3))
     x0_uav = np.column_stack([np.array(problem.uav_positions), np.array(problem.uav_headings)])
@@ -198,7 +230,7 @@ def simulate_formation(problem: LiProblem, *, controllers: Sequence[str] = CONTR
     trajectory = simulate(rhs, x0, options=options, on_step=on_step, metadata={"design": "formation-uav-ugv"})
     wall = time.perf_counter() - started
     k = len(trajectory.t)
-    estimates, uav, ugv = unpack(np.array(trajectory.x))   # a writable copy, batched over the records
+    estimates, uav, ugv = rhs.unpack(np.array(trajectory.x))   # a writable copy, batched over the records
     records = {name: UgvRecord(positions=ugv[:, c, :, 0:2], velocities=ugv[:, c, :, 2:4],
                                commands=recorded[:k, c], adaptive=ugv[:, c, :, 4:], stopped_at=stopped_at.get(name))
                for c, name in enumerate(controllers)}

@@ -48,6 +48,10 @@ _GRAPH_TOL = 1e-9
 
 def _real(name: str, value: ArrayLike) -> np.ndarray:
     """A finite float array; SpecError naming ``name`` otherwise."""
+    if isinstance(value, float):                       # a number (gains, the leader's speed): no array to scan
+        if not math.isfinite(value):
+            raise SpecError(name, "expected finite values, found NaN or inf")
+        return np.asarray(value)
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -69,9 +73,12 @@ def _trailing(name: str, value: ArrayLike, trailing: tuple[int, ...], what: str)
 
 def _broadcast(**arrays: tuple[np.ndarray, int]) -> tuple[int, ...]:
     """The common leading shape of ``name=(array, core_ndim)``; DimensionError naming the first misfit."""
+    leads = [(name, array.shape[:array.ndim - core]) for name, (array, core) in arrays.items()]
+    longest = max((lead for _, lead in leads), key=len)
+    if all(lead == longest or not lead for _, lead in leads):    # the usual case: one shape and scalars
+        return longest
     shape: tuple[int, ...] = ()
-    for name, (array, core) in arrays.items():
-        lead = array.shape[:array.ndim - core]
+    for name, lead in leads:
         # the broadcasting rule on the shape tuples: np.broadcast_shapes costs more than the kernels it guards
         n = max(len(shape), len(lead))
         merged = []
@@ -210,7 +217,7 @@ class Estimator:
 
         Non-finite values pass through (to the integrator's divergence check) instead of raising.
         """
-        e = self.H @ x_hat - self._b * x0[..., None, :]
+        e = np.einsum("ij,...jk->...ik", self.H, x_hat) - self._b * x0[..., None, :]
         magnitude = np.abs(e)
         low, high = self._powers
         rhs = (self._b * x0_rate[..., None, :] - self.C * _signed_power(e, low, magnitude)

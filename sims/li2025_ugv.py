@@ -74,7 +74,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from sims._arrays import sig
 from sims.li2025_ugv_law import _errors, _gain, _gains, _h_slope, _manifold, _matching, planar
 from sims.saturation import saturate
 from stability._checks import finite_number
@@ -123,16 +122,16 @@ def ugv_acceleration(t: float, positions: ArrayLike, velocities: ArrayLike, comm
     if q.ndim > 1 or q.size not in (1, n) or not np.all(np.isfinite(q)):
         raise DimensionError("attacked", f"expected a finite number or {n} numbers q_i, got {attacked!r}")
     applied = u if saturation is None else saturate(u, saturation)
-    acceleration = _plant(x, v, applied, q.reshape(-1, 1) * amplitude)
+    with np.errstate(invalid="ignore"):                # sin(inf) is NaN, which is the point
+        acceleration = _plant(x, v, applied, q.reshape(-1, 1) * amplitude)
     if disturbance is not None:
         acceleration = acceleration + _disturbance(t, disturbance, n)
     return acceleration
 
 
 def _plant(x: np.ndarray, v: np.ndarray, applied: np.ndarray, attack: Any) -> np.ndarray:
-    """(11) without the disturbance, unchecked: ``applied + attack · sin(x + ẋ)``, ``applied = sat(u)``, ``attack = q_i A``."""
-    with np.errstate(invalid="ignore"):                # sin(inf) is NaN, which is the point
-        return applied + attack * np.sin(x + v)
+    """(11) without the disturbance, unchecked: ``sat(u) + q_i A sin(x + ẋ)`` (``applied = sat(u)``, ``attack = q_i A``)."""
+    return applied + attack * np.sin(x + v)
 
 
 def _disturbance(t: float, disturbance: Sequence[Sequence[Any]], n: int) -> np.ndarray:
@@ -157,30 +156,38 @@ class UgvSignals:
     rhs: np.ndarray       #: the right-hand side of ``H_g u = RHS`` (49)
 
 
-def _unit(s: np.ndarray) -> np.ndarray:
+def _unit(s: np.ndarray, norm: np.ndarray | None = None) -> np.ndarray:
     """``s_i/‖s_i‖`` per UGV, 0 where ``s_i = 0`` (the sign function's value chosen at its jump)."""
-    norm = _norm(s)[..., None]
-    return np.divide(s, norm, out=np.zeros_like(s), where=norm > 0)
+    norm = (_norm(s) if norm is None else norm)[..., None]
+    # np.zeros, not zeros_like: a third of the cost, on the loop's (2, 3, 2) arrays
+    return np.divide(s, norm, out=np.zeros(s.shape), where=norm > 0)
 
 
 def _norm(s: np.ndarray) -> np.ndarray:
     return np.sqrt(s[..., 0] ** 2 + s[..., 1] ** 2)
 
 
+# The kernels take the pieces that (38), (49) and (50)–(51) share, when the caller has them already:
+# magnitude = |e1|, sig_e1 = sig^{μ1}(e1), cosh2 = cosh²(e2), norm = ‖s_i‖.
 def _rhs(e1: np.ndarray, e2: np.ndarray, s: np.ndarray, g: np.ndarray, g_rate: np.ndarray, varsigma: np.ndarray,
-         phi: np.ndarray, gains: UgvGains) -> np.ndarray:
-    nu1 = gains.mu1 * np.abs(e1) ** (gains.mu1 - 1.0)
-    nu2 = _h_slope(e1, gains.mu2, gains.r0, gains.delta)
-    bracket = (gains.alpha2 * sig(s, gains.p2) + gains.beta2 * sig(s, gains.q2)
-               + g_rate[..., None] * sig(e1, gains.mu1) + g[..., None] * nu1 * e2 + gains.g2 * nu2 * e2
-               + varsigma[..., None] * _unit(s))
-    return -np.cosh(e2) ** 2 / gains.K1 * bracket - phi
+         phi: np.ndarray, gains: UgvGains, *, magnitude: np.ndarray | None = None, sig_e1: np.ndarray | None = None,
+         cosh2: np.ndarray | None = None, norm: np.ndarray | None = None) -> np.ndarray:
+    magnitude = np.abs(e1) if magnitude is None else magnitude
+    sig_e1 = np.copysign(magnitude ** gains.mu1, e1) if sig_e1 is None else sig_e1     # sig(e1, μ1)
+    cosh2 = np.cosh(e2) ** 2 if cosh2 is None else cosh2
+    nu1 = gains.mu1 * magnitude ** (gains.mu1 - 1.0)
+    nu2 = _h_slope(e1, gains.mu2, gains.r0, gains.delta, magnitude)
+    size = np.abs(s)
+    bracket = (gains.alpha2 * np.copysign(size ** gains.p2, s) + gains.beta2 * np.copysign(size ** gains.q2, s)
+               + g_rate[..., None] * sig_e1 + g[..., None] * nu1 * e2 + gains.g2 * nu2 * e2
+               + varsigma[..., None] * _unit(s, norm))
+    return -cosh2 / gains.K1 * bracket - phi
 
 
-def _rates(s: np.ndarray, e2: np.ndarray, varsigma: np.ndarray, phi: np.ndarray,
-           gains: UgvGains) -> tuple[np.ndarray, np.ndarray]:
-    varsigma_rate = gains.k1 * _norm(s) - 2.0 * gains.k1 * gains.k2 * varsigma
-    phi_rate = gains.tau * s / np.cosh(e2) ** 2 - gains.mu_g * phi
+def _rates(s: np.ndarray, e2: np.ndarray, varsigma: np.ndarray, phi: np.ndarray, gains: UgvGains, *,
+           cosh2: np.ndarray | None = None, norm: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    varsigma_rate = gains.k1 * (_norm(s) if norm is None else norm) - 2.0 * gains.k1 * gains.k2 * varsigma
+    phi_rate = gains.tau * s / (np.cosh(e2) ** 2 if cosh2 is None else cosh2) - gains.mu_g * phi
     return varsigma_rate, phi_rate
 
 
@@ -320,36 +327,41 @@ class UgvLaw:
         t = finite_number(t, "t")
         x = planar("positions", positions, N_UGV, finite=False)
         v = planar("velocities", velocities, N_UGV, finite=False)
-        return self.unchecked_command(self.problem.leader.state(t), x, v, self._adaptive(adaptive))
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            return self.unchecked_step(self.problem.leader.state(t), x, v, self._adaptive(adaptive))[:2]
 
-    def unchecked_command(self, leader: np.ndarray, x: np.ndarray, v: np.ndarray,
-                          adaptive: np.ndarray) -> tuple[np.ndarray, UgvSignals]:
-        """:meth:`command` without the argument checks, for a closed loop's inner evaluations (float arrays).
+    def unchecked_step(self, leader: np.ndarray, x: np.ndarray, v: np.ndarray, adaptive: np.ndarray
+                       ) -> tuple[np.ndarray, UgvSignals, np.ndarray, np.ndarray]:
+        """:meth:`command` and :meth:`adaptation` in one pass: ``(u, signals, ς̂̇ (..., 3), ϕ̂̇ (..., 3, 2))``.
 
-        ``leader`` is the leader's state at the time, :meth:`LeaderMotion.state` (8,).
+        For a closed loop's inner evaluations: no argument checks (float arrays; ``leader`` is the
+        leader's state (8,) at the time, ``LeaderMotion.state``), and the pieces that (38), (49) and
+        (50)–(51) share are computed once. A collision (``J = ∞``) or a ``cosh²`` overflow gives inf
+        or NaN: the caller silences those warnings (``np.errstate``), the integrator reports the blow-up.
         """
         gains = self.gains
-        # a collision (J = ∞) or cosh² overflow gives inf/NaN, silently: the integrator reports the blow-up
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            e1, e2 = _errors(x, v, leader[0:2], leader[3:5], self.offsets, self.H)
-            g, g_rate = _gain(x, v, gains.g0, gains.R_in, gains.R_out, gains.rho)
-            s = _manifold(e1, e2, g, gains)
-            phi = adaptive[..., 1:] if self.variant == "proposed" else np.zeros(adaptive.shape[:-1] + (2,))
-            rhs = _rhs(e1, e2, s, g, g_rate, adaptive[..., 0], phi, gains)
-            u = self._H_inverse @ rhs
-        return u, UgvSignals(e1, e2, s, g, g_rate, rhs)
+        e1, e2 = _errors(x, v, leader[0:2], leader[3:5], self.offsets, self.H)
+        g, g_rate = _gain(x, v, gains.g0, gains.R_in, gains.R_out, gains.rho)
+        magnitude = np.abs(e1)
+        sig_e1 = np.copysign(magnitude ** gains.mu1, e1)
+        s = _manifold(e1, e2, g, gains, magnitude, sig_e1)
+        cosh2, norm = np.cosh(e2) ** 2, _norm(s)
+        varsigma, phi = adaptive[..., 0], adaptive[..., 1:]
+        compensation = phi if self.variant == "proposed" else np.zeros_like(phi)   # the baseline has no ϕ̂
+        rhs = _rhs(e1, e2, s, g, g_rate, varsigma, compensation, gains, magnitude=magnitude, sig_e1=sig_e1,
+                   cosh2=cosh2, norm=norm)
+        varsigma_rate, phi_rate = _rates(s, e2, varsigma, phi, gains, cosh2=cosh2, norm=norm)
+        if self.variant == "baseline":
+            phi_rate = np.zeros_like(phi_rate)
+        return self._H_inverse @ rhs, UgvSignals(e1, e2, s, g, g_rate, rhs), varsigma_rate, phi_rate
 
     def adaptation(self, signals: UgvSignals, adaptive: ArrayLike) -> np.ndarray:
         """``d adaptive/dt`` (..., 3, 3): (50) for ``ς̂``, (51) for ``ϕ̂`` (0 for the baseline)."""
         if not isinstance(signals, UgvSignals):
             raise SpecError("signals", f"expected the UgvSignals of command(), got {type(signals).__name__}")
-        varsigma_rate, phi_rate = self.unchecked_adaptation(signals, self._adaptive(adaptive))
-        return np.concatenate([varsigma_rate[..., None], phi_rate], axis=-1)
-
-    def unchecked_adaptation(self, signals: UgvSignals, adaptive: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`adaptation` without the checks, as ``(ς̂̇ (..., 3), ϕ̂̇ (..., 3, 2))``."""
+        adaptive = self._adaptive(adaptive)
         with np.errstate(over="ignore", invalid="ignore"):
             varsigma_rate, phi_rate = _rates(signals.s, signals.e2, adaptive[..., 0], adaptive[..., 1:], self.gains)
         if self.variant == "baseline":
             phi_rate = np.zeros_like(phi_rate)
-        return varsigma_rate, phi_rate
+        return np.concatenate([varsigma_rate[..., None], phi_rate], axis=-1)

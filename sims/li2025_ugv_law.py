@@ -26,7 +26,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from sims._arrays import sig
 from stability._checks import finite_number
 from stability.errors import DimensionError, SpecError
 from stability.li2025_problem import UgvGains
@@ -90,36 +89,45 @@ def _pairs(x: np.ndarray, v: np.ndarray | None, R_in: float, R_out: float,
     ``J`` is symmetric (and so is ``J̇``, bit for bit), so each pair is computed once.
     """
     first, second, _ = _pair_index(x.shape[-2])
-    diff = x[..., first, :] - x[..., second, :]
-    w = diff[..., 0] ** 2 + diff[..., 1] ** 2          # d²
+    diff = x.take(first, axis=-2) - x.take(second, axis=-2)   # take: a quarter of fancy indexing's cost
+    square = diff * diff
+    w = square[..., 0] + square[..., 1]                # d²
     inside = w <= R_in * R_in
     gap = w - R_in * R_in
     reach = np.maximum(R_out * R_out - w, 0.0)         # 0 beyond R_out makes J and J̇ vanish there
-    with np.errstate(divide="ignore", invalid="ignore"):   # gap = 0 only at R_in, overwritten below
-        J = np.where(inside, np.inf, rho * reach ** 2 / gap ** 2)
-        if v is None:
-            return J, None
+    # gap = 0 only at R_in, overwritten below: the callers ignore division by zero
+    J = rho * reach ** 2 / gap ** 2
+    rate = None
+    if v is not None:
         # dJ/d(d²) = −2ρ(R_out² − d²)(R_out² − R_in²)/(d² − R_in²)³: zero at R_out, hence J is C¹ there
         slope = -2.0 * rho * (R_out * R_out - R_in * R_in) * reach / gap ** 3
-        dv = v[..., first, :] - v[..., second, :]
-        rate = np.where(inside, np.nan, 2.0 * slope * (diff[..., 0] * dv[..., 0] + diff[..., 1] * dv[..., 1]))
+        product = diff * (v.take(first, axis=-2) - v.take(second, axis=-2))
+        rate = 2.0 * slope * (product[..., 0] + product[..., 1])
+    if inside.any():                                   # rare (a collision): cheaper than np.where every time
+        J[inside] = np.inf
+        if rate is not None:
+            rate[inside] = np.nan
     return J, rate
 
 
 def _row_sums(pairs: np.ndarray, n: int) -> np.ndarray:
-    """``Σ_{j≠i}`` of a symmetric zero-diagonal matrix given by its pairs (..., P), (..., n), summed in ``j``'s order."""
+    """Row sums ``Σ_{j≠i}`` (..., n) of the symmetric zero-diagonal matrix with these pairs (..., P), in ``j``'s order.
+
+    For ``n ≤ 3`` (the law's three UGVs) bit for bit the matrix's ``sum(axis=-1)``; numpy's
+    reduction order differs beyond, by rounding.
+    """
     rows = _pair_index(n)[2]
     if rows.shape[1] == 0:
         return np.zeros(pairs.shape[:-1] + (n,))
-    total = pairs[..., rows[:, 0]]
+    total = pairs.take(rows[:, 0], axis=-1)
     for k in range(1, rows.shape[1]):
-        total = total + pairs[..., rows[:, k]]
+        total = total + pairs.take(rows[:, k], axis=-1)
     return total
 
 
 def _gain(x: np.ndarray, v: np.ndarray, g0: float, R_in: float, R_out: float,
           rho: float) -> tuple[np.ndarray, np.ndarray]:
-    """``g_i = g0 + Σ_j J_ij`` and ``ġ_i = Σ_j J̇_ij``, each (..., N)."""
+    """``g_i = g0 + Σ_j J_ij`` and ``ġ_i = Σ_j J̇_ij``, each (..., N), from the pairs (:func:`manifold_gain` unchecked)."""
     J, rate = _pairs(x, v, R_in, R_out, rho)
     n = x.shape[-2]
     return g0 + _row_sums(J, n), _row_sums(rate, n)
@@ -127,10 +135,12 @@ def _gain(x: np.ndarray, v: np.ndarray, g0: float, R_in: float, R_out: float,
 
 def _potential(x: np.ndarray, v: np.ndarray | None, R_in: float, R_out: float,
                rho: float) -> tuple[np.ndarray, np.ndarray | None]:
-    """``J`` (..., N, N) and, when ``v`` is given, ``J̇`` (``nan`` where ``J`` is infinite): :func:`_pairs` as matrices."""
+    """``J`` (..., N, N) and, when ``v`` is given, ``J̇`` (``nan`` where ``J`` is infinite): :func:`_pairs`, as matrices."""
     first, second, _ = _pair_index(x.shape[-2])
     matrices = []
-    for pairs in _pairs(x, v, R_in, R_out, rho):
+    with np.errstate(divide="ignore", invalid="ignore"):
+        values = _pairs(x, v, R_in, R_out, rho)
+    for pairs in values:
         if pairs is None:
             matrices.append(None)
             continue
@@ -187,7 +197,8 @@ def manifold_gain(positions: ArrayLike, velocities: ArrayLike, *, g0: float, R_i
     x, v = planar("positions", positions), planar("velocities", velocities)
     _matching(("positions", "velocities"), (x, v))
     g0 = finite_number(g0, "g0", low=0.0)
-    return _gain(x, v, g0, *_radii(R_in, R_out, rho))
+    J, rate = _potential(x, v, *_radii(R_in, R_out, rho))
+    return g0 + J.sum(axis=-1), rate.sum(axis=-1)
 
 
 # ------------------------------------------------------------------------------------------------ h (41), ν2 (45)
@@ -196,16 +207,17 @@ def _h_coefficients(mu2: float, r0: float, delta: float) -> tuple[float, float]:
     return (r0 - mu2) / (r0 - 1.0) * delta ** (mu2 - 1.0), (mu2 - 1.0) / (r0 - 1.0) * delta ** (mu2 - r0)
 
 
-def _h(e: np.ndarray, mu2: float, r0: float, delta: float) -> np.ndarray:
+def _h(e: np.ndarray, mu2: float, r0: float, delta: float, magnitude: np.ndarray | None = None) -> np.ndarray:
+    """``h(e)``; ``magnitude``: ``|e|`` if already at hand (so for every kernel below)."""
     a, b = _h_coefficients(mu2, r0, delta)
-    magnitude = np.abs(e)
+    magnitude = np.abs(e) if magnitude is None else magnitude
     # the polynomial branch near 0 replaces sig^{μ2}, whose slope μ2|e|^{μ2−1} is infinite at 0 (ν2 in (49))
-    return np.where(magnitude > delta, np.abs(e) ** mu2, a * magnitude + b * magnitude ** r0) * np.sign(e)
+    return np.where(magnitude > delta, magnitude ** mu2, a * magnitude + b * magnitude ** r0) * np.sign(e)
 
 
-def _h_slope(e: np.ndarray, mu2: float, r0: float, delta: float) -> np.ndarray:
+def _h_slope(e: np.ndarray, mu2: float, r0: float, delta: float, magnitude: np.ndarray | None = None) -> np.ndarray:
     a, b = _h_coefficients(mu2, r0, delta)
-    magnitude = np.abs(e)
+    magnitude = np.abs(e) if magnitude is None else magnitude
     far = np.maximum(magnitude, delta)                 # keeps |e|^{μ2−1} finite where the branch is unused
     return np.where(magnitude > delta, mu2 * far ** (mu2 - 1.0), a + b * r0 * magnitude ** (r0 - 1.0))
 
@@ -298,9 +310,13 @@ def _errors(x: np.ndarray, v: np.ndarray, x0: np.ndarray, v0: np.ndarray, offset
 
 
 # ------------------------------------------------------------------------------------------------ manifold (38)
-def _manifold(e1: np.ndarray, e2: np.ndarray, g: np.ndarray, gains: UgvGains) -> np.ndarray:
-    return (gains.K1 * np.tanh(e2) + g[..., None] * sig(e1, gains.mu1)
-            + gains.g2 * _h(e1, gains.mu2, gains.r0, gains.delta))
+def _manifold(e1: np.ndarray, e2: np.ndarray, g: np.ndarray, gains: UgvGains, magnitude: np.ndarray | None = None,
+              sig_e1: np.ndarray | None = None) -> np.ndarray:
+    """``s`` of (38); ``magnitude = |e1|`` and ``sig_e1 = sig^{μ1}(e1)`` if already at hand."""
+    magnitude = np.abs(e1) if magnitude is None else magnitude
+    sig_e1 = np.copysign(magnitude ** gains.mu1, e1) if sig_e1 is None else sig_e1     # sig(e1, μ1)
+    return (gains.K1 * np.tanh(e2) + g[..., None] * sig_e1
+            + gains.g2 * _h(e1, gains.mu2, gains.r0, gains.delta, magnitude))
 
 
 def sliding_manifold(e1: ArrayLike, e2: ArrayLike, g: ArrayLike, gains: UgvGains) -> np.ndarray:

@@ -230,6 +230,29 @@ def test_adaptive_laws():
     np.testing.assert_allclose(varsigma_rate, rate[:, 0])
 
 
+@pytest.mark.parametrize("variant", ["proposed", "baseline"])
+def test_the_one_pass_step_is_command_and_adaptation(variant):
+    """UgvLaw.unchecked_step (the closed loop's) shares the pieces of (38), (49), (50)–(51): same numbers, bit for bit."""
+    from sims.li2025_ugv_law import _gain
+
+    rng = np.random.default_rng(11)
+    law = UgvLaw(LI2025_PROBLEM, variant=variant)
+    for batch in [(), (2,), (2, 3)]:
+        states = [random_state(rng) for _ in range(int(np.prod(batch)))]
+        x, v, adaptive = (np.array([state[k] for state in states]).reshape(batch + states[0][k].shape) for k in range(3))
+        x[..., 2, :] = x[..., 0, :] + [3.5, 0.5]                   # one pair inside R_out: ġ ≠ 0
+        u, signals = law.command(2.7, x, v, adaptive)
+        step_u, step_signals, varsigma_rate, phi_rate = law.unchecked_step(LI2025_PROBLEM.leader.state(2.7), x, v,
+                                                                           adaptive)
+        rate = law.adaptation(signals, adaptive)
+        assert np.array_equal(step_u, u) and np.array_equal(step_signals.rhs, signals.rhs)
+        assert np.array_equal(varsigma_rate, rate[..., 0]) and np.array_equal(phi_rate, rate[..., 1:])
+        # the RPF over the three pairs is the matrix's row sums, bit for bit
+        g, g_rate = manifold_gain(x, v, g0=GAINS.g0, R_in=R_IN, R_out=R_OUT, rho=RHO)
+        assert all(np.array_equal(p, q) for p, q in zip(_gain(x, v, GAINS.g0, R_IN, R_OUT, RHO), (g, g_rate)))
+        np.testing.assert_array_equal(g, GAINS.g0 + repulsive_potential(x, R_IN, R_OUT, RHO).sum(axis=-1))
+
+
 # ------------------------------------------------------------------------------------------------ closed loops
 def closed_loop(problem, variant, t_end, *, start=None, adaptive=None, saturation=True, attack=True,
                 disturbance=True, dt=1e-3):
