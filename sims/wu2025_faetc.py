@@ -35,11 +35,13 @@ channel's running IAE and ISE, integrated by RK4 with the loop.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
 from sims.it2_fuzzy import IT2FuzzySystem
 from sims.wu2025_plant import leader_signals
+from sims.wu2025_times import BatchedTimeTable, spread
 from sims.wu2025_triggering import RelativeThreshold
 from stability._checks import finite_number
 from stability.errors import SpecError
@@ -139,6 +141,10 @@ class FaetcLaw:
     Controller state per follower and axis: ``[λ̂ (2M), ∫|z_1|dt, ∫z_1²dt]``
     (:data:`FAETC_CONTROLLER_STATES`), ``controller_size = 2M + 2``.
 
+    As for :class:`sims.wu2025_law.ProposedLaw`, a step's cost is its number of numpy calls: the
+    leader comes from a :class:`sims.wu2025_times.BatchedTimeTable` (:meth:`prepare`), the three
+    graph products are one einsum, the memberships one ``exp``; the operations are the formulas' own.
+
     Examples
     --------
     >>> from stability.wu2025_problem import WU2025_PROBLEM
@@ -177,7 +183,13 @@ class FaetcLaw:
         self.kb = np.maximum(gains.kb_min, gains.kb_margin * np.abs(self.initial_error))
         for array in (self.initial_error, self.kb):
             array.setflags(write=False)
-        self._cache: dict[float, np.ndarray] = {}
+        # constants of the step: (L + B) on the angles and on the rates and A on the rates in one
+        # einsum, k_b², the gains as 0-d arrays (numpy multiplies by them faster than by floats)
+        self._graph = np.stack([self.lb, self.lb, self.adjacency])
+        self._kb2 = self.kb ** 2
+        self._c = SimpleNamespace(c1=np.array(-gains.c1), minus_half=np.array(-0.5), half=np.array(0.5))
+        self._layouts: dict[tuple[int, ...], SimpleNamespace] = {}
+        self._times = BatchedTimeTable(self._time_block)
 
     @property
     def rule(self) -> RelativeThreshold:
@@ -188,14 +200,34 @@ class FaetcLaw:
         """``(L + B) x − ı leader`` per axis: ``z_1`` for angles, ``ż_1`` for rates."""
         return np.einsum("ij,...jk->...ik", self.lb, x) - self.pinning[:, None] * leader
 
-    def _leader(self, t: float) -> np.ndarray:
-        """``(y_0, ẏ_0, ÿ_0)`` (3, 3), cached: RK4 asks three times a step."""
-        cached = self._cache.get(t)
-        if cached is None:
-            if len(self._cache) > 8:
-                self._cache.clear()
-            cached = self._cache[t] = leader_signals(self.problem.leader, t)
-        return cached
+    def _time_block(self, times: np.ndarray, batch: tuple[int, ...]) -> tuple[np.ndarray, ...]:
+        """``ı y_0``, ``ı ẏ_0``, ``ı ÿ_0`` per follower, (K, *batch, N, 3) each, for times (K,)."""
+        pin = self.pinning[:, None]
+        return tuple(spread(pin * v[:, None, :], batch)
+                     for v in np.moveaxis(leader_signals(self.problem.leader, times), -1, 1))
+
+    def prepare(self, times: np.ndarray, batch: tuple[int, ...] = ()) -> None:
+        """Evaluate the leader at ``times`` at once, for states of leading shape ``batch`` (the loop's next block)."""
+        self._times.fill(times, batch)
+
+    def _layout(self, batch: tuple[int, ...]) -> SimpleNamespace:
+        """The constants of :meth:`signals` tiled to states of leading shape ``batch`` (no broadcasting in a step).
+
+        The memberships are laid out (3 inputs, B·N, 2M): the product over the inputs is then a
+        reduction over the first axis, sequential as in :meth:`sims.it2_fuzzy.IT2FuzzySystem.basis`.
+        """
+        layout = self._layouts.get(batch)
+        if layout is None:
+            entries = int(np.prod(batch, dtype=int)) * len(self.degree)
+            fuzzy = self.fuzzy
+            tile = lambda lower, upper: np.ascontiguousarray(np.broadcast_to(  # noqa: E731  (2M, 3) -> (3, B·N, 2M)
+                np.concatenate([lower, upper]).T[:, None, :], (3, entries, self.basis_size)))
+            channel = lambda v: np.ascontiguousarray(np.broadcast_to(v, (*batch, len(self.degree), 3)))  # noqa: E731
+            layout = self._layouts[batch] = SimpleNamespace(
+                centres=tile(fuzzy.centres, fuzzy.centres), widths=tile(fuzzy.lower_width, fuzzy.upper_width),
+                heights=tile(fuzzy.lower_height, fuzzy.upper_height), k=channel(self.degree[:, None]),
+                kb2=channel(self._kb2))
+        return layout
 
     def barrier(self, beta1: np.ndarray) -> np.ndarray:
         """``V_1 = ½ log(k_b²/(k_b² − z_1²))`` (NaN where ``|z_1| ≥ k_b``: the barrier has failed)."""
@@ -204,23 +236,33 @@ class FaetcLaw:
 
     def signals(self, t: float, L1: np.ndarray, L2: np.ndarray, ctrl: np.ndarray) -> FaetcSignals:
         """``z_1, z_2, α_1`` and what the command needs at ``t`` (states (..., N, 3), ``ctrl`` (..., N, 3, 2M+2))."""
-        c1 = self.gains.c1
-        y0, y0_rate, y0_accel = self._leader(t)
-        k = self.degree[:, None]
-        z1 = self._error(L1, y0)
-        z1_rate = self._error(L2, y0_rate)
-        neighbour_rates = np.einsum("ij,...jk->...ik", self.adjacency, L2)
-        virtual = (-c1 * z1 + neighbour_rates + self.pinning[:, None] * y0_rate) / k
-        virtual_rate = (-c1 * z1_rate + self.pinning[:, None] * y0_accel) / k
-        mu = np.broadcast_to(self.fuzzy.basis(L2)[..., None, :], (*L2.shape, self.basis_size))
-        return FaetcSignals(z1, L2 - virtual, virtual, virtual_rate, self.kb ** 2 - z1 * z1, mu)
+        c, batch = self._c, L1.shape[:-2]
+        layout = self._layout(batch)
+        pin_y0, pin_y0_rate, pin_y0_accel = self._times(t, batch)
+        # (L + B) L_1, (L + B) L_2, A L_2: one einsum, the matrix index first so that each is contiguous
+        states = np.concatenate((L1[..., None, :], L2[..., None, :], L2[..., None, :]), axis=-2)
+        coupled = np.einsum("xij,...jxk->x...ik", self._graph, states)
+        z1 = coupled[0] - pin_y0
+        z1_rate = coupled[1] - pin_y0_rate
+        virtual = (c.c1 * z1 + coupled[2] + pin_y0_rate) / layout.k
+        virtual_rate = (c.c1 * z1_rate + pin_y0_accel) / layout.k
+        # IT2FuzzySystem.basis(L_2), lower and upper memberships in one exp, inputs first (_layout)
+        rates = L2.reshape(-1, 3).T[:, :, None].repeat(self.basis_size, axis=-1)       # (3, B·N, 2M)
+        z = (rates - layout.centres) / layout.widths
+        mu = c.half * np.multiply.reduce(layout.heights * np.exp(c.minus_half * z ** 2), axis=0)
+        mu = mu.reshape(*L2.shape[:-1], 1, self.basis_size).repeat(3, axis=-2)
+        return FaetcSignals(z1, L2 - virtual, virtual, virtual_rate, layout.kb2 - z1 * z1, mu)
 
     def command(self, t: float, signals: FaetcSignals, ctrl: np.ndarray) -> np.ndarray:
         """The pre-trigger command ``ϵ*`` (..., N, 3); NaN on a channel whose barrier has failed."""
         g = self.gains
         z1, z2, gap = signals.beta1, signals.beta2, signals.barrier_gap
         # Outside the barrier k z1/gap changes sign and would push the wrong way: report it, never use it.
-        push = np.where(gap > 0, self.degree[:, None] * z1 / np.where(gap > 0, gap, 1.0), np.nan)
+        inside = gap > 0
+        if np.count_nonzero(inside) == inside.size:
+            push = self.degree[:, None] * z1 / gap
+        else:
+            push = np.where(inside, self.degree[:, None] * z1 / np.where(inside, gap, 1.0), np.nan)
         estimate = np.sum(ctrl[..., :self.basis_size] * signals.mu, axis=-1)
         omega = -g.c2 * z2 - push - estimate + signals.virtual_rate
         return relative_threshold_command(omega, z2, g)

@@ -24,7 +24,8 @@ import numpy as np
 
 from sims.engine import SimulationOptions, Trajectory, simulate
 from sims.wu2025_law import ProposedLaw
-from sims.wu2025_plant import attitude_acceleration
+from sims.wu2025_plant import AttitudePlant
+from sims.wu2025_times import TimeTable, stage_times
 from sims.wu2025_triggering import RelativeThreshold, SelfTriggered, TimeTriggered, TriggerRule
 from stability.errors import SpecError
 from stability.wu2025_problem import AttitudeProblem
@@ -113,7 +114,9 @@ def simulate_attitude(problem: AttitudeProblem, *, rules: Mapping[str, TriggerRu
     rules : mapping of name to rule, optional
     law : object, optional
         The controller (default :class:`sims.wu2025_law.ProposedLaw`); any object with the same
-        ``signals``/``command``/``adaptation`` methods and ``controller_size``.
+        ``signals``/``command``/``adaptation`` methods and ``controller_size`` (and, optionally,
+        ``prepare(times, batch)``: the stage times of the next block of steps, before they are asked
+        for, and the leading shape ``(rows,)`` of the states).
     t_end, dt : float
         Horizon and RK4 step (the grid the executions live on).
     record_every : int
@@ -133,91 +136,143 @@ def simulate_attitude(problem: AttitudeProblem, *, rules: Mapping[str, TriggerRu
         raise SpecError("rules", "expected at least one triggering rule, got none")
     law = ProposedLaw(problem) if law is None else law
     options = SimulationOptions(dt=dt, t_end=t_end, record_every=record_every)
-    names = tuple(rules)
-    rows, n, width = len(names), problem.n_followers, 2 + law.controller_size
-    model, saturation = problem.model, problem.gains.saturation
-
-    def unpack(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        block = x.reshape(rows, n, 3, width)
-        return block[..., 0], block[..., 1], block[..., 2:]
-
-    x0 = np.zeros((rows, n, 3, width))
-    x0[..., 0] = np.array(problem.initial_angles)
-    x0[..., 1] = np.array(problem.initial_rates)
-    held = np.zeros((rows, n, 3))
-
-    def rhs(t: float, x: np.ndarray, lookup: Any) -> np.ndarray:
-        angles, rates, ctrl = unpack(x)
-        signals = law.signals(t, angles, rates, ctrl)
-        out = np.empty((rows, n, 3, width))
-        out[..., 0] = rates
-        out[..., 1] = attitude_acceleration(model, t, rates, held, saturation)
-        out[..., 2:] = law.adaptation(signals, ctrl, held)
-        return out.reshape(-1)
-
-    steps = options.steps
-    n_records = steps // record_every + 1 + (steps % record_every != 0)
-    record = {key: np.empty((n_records, rows, n, 3)) for key in ("beta1", "beta2", "command", "applied")}
-    executions: list[list[list[list[float]]]] = [[[[] for _ in range(3)] for _ in range(n)] for _ in names]
-    intervals: list[list[list[list[float]]]] = [[[[] for _ in range(3)] for _ in range(n)] for _ in names]
-    gaps: list[list[list[list[float]]]] = [[[[] for _ in range(3)] for _ in range(n)] for _ in names]
-    next_time = np.zeros((rows, n, 3))
-    state = {"previous": None, "count": 0}
-    report_every = max(1, steps // 10)
-
-    def node(t: float, x: np.ndarray, step: int) -> None:
-        angles, rates, ctrl = unpack(x)
-        signals = law.signals(t, angles, rates, ctrl)
-        command = law.command(t, signals, ctrl)
-        previous = state["previous"]
-        rate = np.zeros_like(command) if previous is None else (command - previous) / dt
-        state["previous"] = command
-        for r, name in enumerate(names):
-            rule = rules[name]
-            if step == 0:
-                fires = np.ones((n, 3), dtype=bool)
-            elif isinstance(rule, SelfTriggered):
-                fires = t >= next_time[r] - 1e-9 * dt
-            else:
-                fires = rule.fires(command[r], held[r])
-            if step > 0:
-                gap = np.abs(command[r] - held[r])
-                for i, a in zip(*np.nonzero(fires)):
-                    gaps[r][i][a].append(float(gap[i, a]))
-            held[r] = np.where(fires, command[r], held[r])
-            if isinstance(rule, SelfTriggered) and fires.any():
-                interval = rule.interval(command[r], rate[r])
-                next_time[r] = np.where(fires, t + interval, next_time[r])
-                for i, a in zip(*np.nonzero(fires)):
-                    intervals[r][i][a].append(float(interval[i, a]))
-            for i, a in zip(*np.nonzero(fires)):
-                executions[r][i][a].append(t)
-        if step % record_every == 0 or step == steps:
-            k = state["count"]
-            record["beta1"][k], record["beta2"][k] = signals.beta1, signals.beta2
-            record["command"][k], record["applied"][k] = command, held
-            state["count"] = k + 1
-        if progress is not None and step > 0 and step % report_every == 0:
-            progress(f"t = {t:.2f} s of {options.t_end:g} s ({100 * step // steps} %)")
-
+    loop = _Loop(problem, rules, law, options, progress)
     started = time.perf_counter()
-    node(0.0, x0.reshape(-1), 0)
-    trajectory = simulate(rhs, x0.reshape(-1), options=options,
-                          on_step=lambda t, x: node(t, x, int(round(t / dt))),
+    loop.node(0.0, loop.x0.reshape(-1))
+    trajectory = simulate(loop.rhs, loop.x0.reshape(-1), options=options, on_step=loop.node,
                           metadata={"design": "attitude-selftriggered"})
     wall = time.perf_counter() - started
-    count = state["count"]
-    block = trajectory.x.reshape(-1, rows, n, 3, width)
-    schemes = {}
-    for r, name in enumerate(names):
-        computed = isinstance(rules[name], SelfTriggered)
-        schemes[name] = SchemeRun(
-            name=name, angles=block[:, r, ..., 0], rates=block[:, r, ..., 1],
-            beta1=record["beta1"][:count, r], beta2=record["beta2"][:count, r],
-            command=record["command"][:count, r], applied=record["applied"][:count, r],
-            upsilon=block[:, r, ..., -2], breve=block[:, r, ..., -1],
-            executions=tuple(tuple(np.array(e) for e in row) for row in executions[r]),
-            gaps=tuple(tuple(np.array(v) for v in row) for row in gaps[r]),
-            computed_intervals=tuple(tuple(np.array(v) for v in row) for row in intervals[r]) if computed else None)
-    return AttitudeRun(t=trajectory.t, dt=dt, schemes=schemes, diverged=trajectory.diverged,
+    return AttitudeRun(t=trajectory.t, dt=dt, schemes=loop.schemes(trajectory), diverged=trajectory.diverged,
                        diverged_at=trajectory.diverged_at, wall_time=wall, problem=problem, trajectory=trajectory)
+
+
+class _Loop:
+    """One batch run's state: the held commands, the triggers, the per-step log; ``rhs`` and ``node`` for the engine.
+
+    The state is ``(rows, N, 3, 2 + controller_size)``. Per step the engine calls :meth:`node` once
+    and :meth:`rhs` four times; their cost is the number of numpy calls, so everything that is
+    constant over a step is computed once at the node (the saturated held command) and the node's
+    law signals are reused by the first stage, which evaluates at the same ``(t, x)``. The log keeps,
+    at every step, which channels executed, ``ϵ*`` and (self-triggered rows) the interval (36);
+    :meth:`schemes` turns it into the per-channel records.
+    """
+
+    _BLOCK = 250  # steps whose stage times are evaluated at once (sims.wu2025_times)
+
+    def __init__(self, problem: AttitudeProblem, rules: dict[str, TriggerRule], law: Any,
+                 options: SimulationOptions, progress: Callable[[str], None] | None) -> None:
+        self.names, self.rules, self.law, self.progress = tuple(rules), rules, law, progress
+        self.dt, self.steps, self.t_end = options.dt, options.steps, options.t_end
+        self.record_every = options.record_every
+        rows, n, width = len(self.names), problem.n_followers, 2 + law.controller_size
+        self.shape = (rows, n, 3, width)
+        self.x0 = np.zeros(self.shape)
+        self.x0[..., 0] = np.array(problem.initial_angles)
+        self.x0[..., 1] = np.array(problem.initial_rates)
+        self.plant = AttitudePlant(problem.model, problem.gains.saturation)
+        self.disturbance = TimeTable(lambda times: (self.plant.disturbance(times, (rows, n, 3)),))
+        self.prepare = getattr(law, "prepare", None)
+        self.self_rows = [r for r, name in enumerate(self.names) if isinstance(rules[name], SelfTriggered)]
+        channels = (rows, n, 3)
+        self.held = np.zeros(channels)
+        self.saturated = self.plant.saturate(self.held)
+        self.next_time = np.zeros(channels)
+        self.previous: np.ndarray | None = None
+        self.node_state: tuple[float, np.ndarray, Any] | None = None   # (t, x, signals) of the last node
+        # the per-step log (step = index) and the records every record_every steps
+        self.fired = np.zeros((self.steps + 1, *channels), dtype=bool)
+        self.commands = np.full((self.steps + 1, *channels), np.nan)
+        self.intervals = np.full((self.steps + 1, len(self.self_rows), n, 3), np.nan)
+        self.done = -1
+        n_records = self.steps // self.record_every + 1 + (self.steps % self.record_every != 0)
+        self.record = {key: np.empty((n_records, *channels)) for key in ("beta1", "beta2", "command", "applied")}
+        self.count = 0
+        self.report_every = max(1, self.steps // 10)
+
+    def unpack(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        block = x.reshape(self.shape)
+        return block[..., 0], block[..., 1], block[..., 2:]
+
+    def _prepare(self, step: int) -> None:
+        """Evaluate the time-only signals of steps ``step … step + _BLOCK − 1`` at once."""
+        times = stage_times(step, min(step + self._BLOCK, self.steps), self.dt)
+        self.disturbance.fill(times)
+        if self.prepare is not None:
+            self.prepare(times, self.shape[:1])
+
+    def rhs(self, t: float, x: np.ndarray, lookup: Any) -> np.ndarray:
+        angles, rates, ctrl = self.unpack(x)
+        node = self.node_state
+        if node is not None and node[0] == t and np.count_nonzero(node[1] != x) == 0:
+            signals = node[2]
+        else:
+            signals = self.law.signals(t, angles, rates, ctrl)
+        out = np.empty(self.shape)
+        out[..., 0] = rates
+        out[..., 1] = self.plant.acceleration(rates, self.saturated, self.disturbance(t)[0])
+        out[..., 2:] = self.law.adaptation(signals, ctrl, self.held)
+        return out.reshape(-1)
+
+    def node(self, t: float, x: np.ndarray) -> None:
+        """A grid node: ``ϵ*`` for every row, each rule's executions, the held commands, the log."""
+        dt, step = self.dt, int(round(t / self.dt))
+        if step % self._BLOCK == 0 and step < self.steps:
+            self._prepare(step)
+        angles, rates, ctrl = self.unpack(x)
+        signals = self.law.signals(t, angles, rates, ctrl)
+        self.node_state = (t, x.copy(), signals)
+        command = self.law.command(t, signals, ctrl)
+        held = self.held
+        fires = np.ones(held.shape, dtype=bool)
+        if step > 0:
+            for r, name in enumerate(self.names):
+                rule = self.rules[name]
+                if isinstance(rule, SelfTriggered):
+                    fires[r] = t >= self.next_time[r] - 1e-9 * dt
+                elif not isinstance(rule, TimeTriggered):
+                    fires[r] = rule.fires(command[r], held[r])
+        for j, r in enumerate(self.self_rows):
+            if fires[r].any():
+                rate = np.zeros_like(command[r]) if self.previous is None else (command[r] - self.previous[r]) / dt
+                interval = self.rules[self.names[r]].interval(command[r], rate)
+                self.next_time[r] = np.where(fires[r], t + interval, self.next_time[r])
+                self.intervals[step, j] = interval
+        self.previous = command
+        np.copyto(held, command, where=fires)
+        self.saturated = self.plant.saturate(held)
+        self.fired[step], self.commands[step], self.done = fires, command, step
+        if step % self.record_every == 0 or step == self.steps:
+            k = self.count
+            record = self.record
+            record["beta1"][k], record["beta2"][k] = signals.beta1, signals.beta2
+            record["command"][k], record["applied"][k] = command, held
+            self.count = k + 1
+        if self.progress is not None and step > 0 and step % self.report_every == 0:
+            self.progress(f"t = {t:.2f} s of {self.t_end:g} s ({100 * step // self.steps} %)")
+
+    def schemes(self, trajectory: Trajectory) -> dict[str, SchemeRun]:
+        """The per-scheme records from the log and the engine's trajectory."""
+        rows, n, _, width = self.shape
+        block = trajectory.x.reshape(-1, rows, n, 3, width)
+        fired, commands, intervals = (a[:self.done + 1] for a in (self.fired, self.commands, self.intervals))
+        times = np.arange(self.done + 1) * self.dt    # step·dt, the engine's node times
+
+        Channels = tuple[tuple[np.ndarray, ...], ...]
+
+        def channels(r: int, values: Callable[[np.ndarray, int, int], np.ndarray]) -> Channels:
+            """``values(executed, i, a)`` per follower ``i`` and axis ``a`` of row ``r``."""
+            return tuple(tuple(values(fired[:, r, i, a], i, a) for a in range(3)) for i in range(n))
+
+        out = {}
+        for r, name in enumerate(self.names):
+            k, j = self.count, self.self_rows.index(r) if r in self.self_rows else None
+            out[name] = SchemeRun(
+                name=name, angles=block[:, r, ..., 0], rates=block[:, r, ..., 1],
+                beta1=self.record["beta1"][:k, r], beta2=self.record["beta2"][:k, r],
+                command=self.record["command"][:k, r], applied=self.record["applied"][:k, r],
+                upsilon=block[:, r, ..., -2], breve=block[:, r, ..., -1],
+                executions=channels(r, lambda at, i, a: times[at]),
+                # the command held before an execution is ϵ* of the one before: the gap is their difference
+                gaps=channels(r, lambda at, i, a: np.abs(np.diff(commands[at, r, i, a]))),
+                computed_intervals=None if j is None else channels(r, lambda at, i, a: intervals[at, j, i, a]))
+        return out

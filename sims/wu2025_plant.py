@@ -33,6 +33,9 @@ __all__ = ["coupling", "attitude_acceleration", "leader_signals", "AttitudePlant
 class AttitudePlant:
     """(2)–(3) for one model and saturation, constants precomputed: what the loop calls at every stage.
 
+    The constants come tiled to the shape of the rates (cached per shape), so that the products
+    need no broadcasting; the arithmetic is :func:`coupling`'s, operation for operation.
+
     Examples
     --------
     >>> from stability.wu2025_parameters import WU2025_MODEL
@@ -45,25 +48,33 @@ class AttitudePlant:
     def __init__(self, model: AttitudeModel, saturation: float) -> None:
         self.model = model
         self.saturation = finite_number(saturation, "saturation", low=0.0)
+        self._bounds = np.array(-self.saturation), np.array(self.saturation)
         ox, oy, oz = model.inertia
         # F_α = L̇_β L̇_γ (O_β − O_γ)/O_α − Q_α L̇_α/O_α with (α, β, γ) cyclic: one gather per factor
         self._left, self._right = np.array([1, 0, 0]), np.array([2, 2, 1])
-        self._gyro = np.array([oy - oz, oz - ox, ox - oy])
-        self._inertia = np.array(model.inertia)
-        self._damping = np.array(model.damping)
+        self._constants = np.array([[oy - oz, oz - ox, ox - oy], model.inertia, model.damping])
+        self._tiled: dict[tuple[int, ...], np.ndarray] = {}
 
     def coupling(self, rates: np.ndarray) -> np.ndarray:
         """``F(L_2)``, rates (..., 3) (no validation: see :func:`coupling`)."""
-        gyro = rates[..., self._left] * rates[..., self._right] * self._gyro / self._inertia
-        return gyro - self._damping * rates / self._inertia
+        tiled = self._tiled.get(rates.shape)
+        if tiled is None:
+            tiled = self._tiled[rates.shape] = np.ascontiguousarray(
+                np.broadcast_to(self._constants.reshape(3, *(1,) * (rates.ndim - 1), 3), (3, *rates.shape)))
+        gyro, inertia, damping = tiled
+        rates = np.ascontiguousarray(rates)   # a view of the loop's state: one copy beats three strided reads
+        return rates.take(self._left, axis=-1) * rates.take(self._right, axis=-1) * gyro / inertia \
+            - damping * rates / inertia
 
     def saturate(self, command: np.ndarray) -> np.ndarray:
         """``sat(ϵ)`` (3); the loop calls it once per step, the held command being constant in between."""
-        return np.clip(command, -self.saturation, self.saturation)
+        # np.minimum/np.maximum: np.clip's own bits, without its wrapper's cost
+        return np.minimum(np.maximum(command, self._bounds[0]), self._bounds[1])
 
-    def disturbance(self, times: np.ndarray) -> np.ndarray:
-        """``W(t)``, (K, 3) for times (K,)."""
-        return np.stack([w(times) for w in self.model.disturbance], axis=-1)
+    def disturbance(self, times: np.ndarray, shape: tuple[int, ...] = (3,)) -> np.ndarray:
+        """``W(t)``, (K, *shape) for times (K,) (``shape`` ends in the 3 axes; ``W`` is the same along the rest)."""
+        w = np.stack([w(times) for w in self.model.disturbance], axis=-1)
+        return np.ascontiguousarray(np.broadcast_to(w.reshape(len(w), *(1,) * (len(shape) - 1), 3), (len(w), *shape)))
 
     def acceleration(self, rates: np.ndarray, saturated: np.ndarray, disturbance: np.ndarray) -> np.ndarray:
         """``L̈ = F(L_2) + sat(ϵ) + W`` from the saturated command and ``W(t)``."""

@@ -14,7 +14,22 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["TimeTable", "stage_times"]
+Batch = tuple[int, ...]
+
+__all__ = ["TimeTable", "BatchedTimeTable", "stage_times", "spread"]
+
+
+def spread(values: np.ndarray, batch: Batch) -> np.ndarray:
+    """``values`` (K, *tail) broadcast to (K, *batch, *tail), contiguous.
+
+    Examples
+    --------
+    >>> spread(np.arange(4.0).reshape(2, 2), (3,)).shape
+    (2, 3, 2)
+    """
+    k, tail = values.shape[0], values.shape[1:]
+    shaped = values.reshape(k, *(1,) * len(batch), *tail)
+    return np.ascontiguousarray(np.broadcast_to(shaped, (k, *batch, *tail)))
 
 
 def stage_times(first: int, stop: int, dt: float) -> np.ndarray:
@@ -57,7 +72,10 @@ class TimeTable:
     def fill(self, times: np.ndarray) -> None:
         """Evaluate ``times`` in one call; they replace the previous block."""
         times = np.asarray(times, dtype=float)
-        self._block = dict(zip(times.tolist(), zip(*self._evaluate(times))))
+        values = self._evaluate(times)
+        if not isinstance(values, tuple):
+            raise TypeError(f"evaluate must return a tuple of arrays, got {type(values).__name__}")
+        self._block = dict(zip(times.tolist(), zip(*values)))
 
     def __call__(self, t: float) -> tuple[np.ndarray, ...]:
         """The values at ``t`` (each without the time axis)."""
@@ -69,3 +87,36 @@ class TimeTable:
                     self._extra.clear()
                 row = self._extra[t] = tuple(v[0] for v in self._evaluate(np.array([t], dtype=float)))
         return row
+
+
+class BatchedTimeTable:
+    """A :class:`TimeTable` per leading shape (``batch``) of the states the values will meet.
+
+    ``evaluate(times, batch)`` returns its values broadcast to ``batch`` (:func:`spread`): the
+    arithmetic of a step then combines arrays of one shape, numpy's fastest case.
+
+    Examples
+    --------
+    >>> table = BatchedTimeTable(lambda t, batch: (spread(t[:, None] * np.ones(2), batch),))
+    >>> table.fill(np.array([1.0]), (3,))
+    >>> table(1.0, (3,))[0].shape, table(1.0, ())[0].shape
+    ((3, 2), (2,))
+    """
+
+    def __init__(self, evaluate: Callable[[np.ndarray, Batch], tuple[np.ndarray, ...]]) -> None:
+        self._evaluate = evaluate
+        self._tables: dict[Batch, TimeTable] = {}
+
+    def _table(self, batch: Batch) -> TimeTable:
+        table = self._tables.get(batch)
+        if table is None:
+            table = self._tables[batch] = TimeTable(lambda times: self._evaluate(times, batch))
+        return table
+
+    def fill(self, times: np.ndarray, batch: Batch) -> None:
+        """Evaluate ``times`` for states of leading shape ``batch`` (:meth:`TimeTable.fill`)."""
+        self._table(tuple(batch)).fill(times)
+
+    def __call__(self, t: float, batch: Batch) -> tuple[np.ndarray, ...]:
+        """The values at ``t`` for states of leading shape ``batch``."""
+        return self._table(batch)(t)

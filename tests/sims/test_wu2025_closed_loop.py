@@ -17,9 +17,10 @@ from hypothesis import strategies as st
 from sims.wu2025_law import ProposedLaw
 from sims.wu2025_loop import default_rules, simulate_attitude
 from sims.wu2025_metrics import scheme_metrics, untf_consensus_offset
-from sims.wu2025_plant import attitude_acceleration, coupling, leader_signals
+from sims.wu2025_plant import AttitudePlant, attitude_acceleration, coupling, leader_signals
+from sims.wu2025_times import stage_times
 from sims.wu2025_triggering import RelativeThreshold, SelfTriggered, TimeTriggered
-from stability.deferred_constraints import ShiftingFunction, constraint_transform
+from stability.deferred_constraints import ShiftingFunction, constraint_transform, constraint_transform_gradient
 from stability.errors import SpecError
 from stability.wu2025_parameters import WU2025_MODEL, AttitudeModel, SinusoidSum
 from stability.wu2025_problem import WU2025_PROBLEM
@@ -95,6 +96,54 @@ def test_beta1_is_the_papers_sum_written_out() -> None:
         for s in range(4):
             expected = expected + abs(a[i, s]) * (Y[i] - np.sign(a[i, s]) * Y[s])
         np.testing.assert_allclose(signals.beta1[i], expected, atol=1e-12)
+
+
+@pytest.mark.parametrize("batch", [(), (3,), (2, 2)])
+def test_lean_signals_are_the_composed_public_functions_bit_for_bit(batch) -> None:
+    """signals() evaluates (5), (12), (14), (16) through a membership table and a time table; the
+    bits must be those of IT2FuzzySystem on fuzzy_inputs() and of stability.deferred_constraints."""
+    law = ProposedLaw(PROBLEM)
+    rng = np.random.default_rng(5)
+    angles = np.array(PROBLEM.initial_angles) * 0.4 + 0.2 * rng.normal(size=(*batch, 4, 3))
+    rates = rng.normal(size=(*batch, 4, 3))
+    ctrl = rng.normal(size=(*batch, 4, 3, law.controller_size))
+    for t in (0.0, 1.2345, 4.0):
+        signals = law.signals(t, angles, rates, ctrl)
+        hbar, _ = law.shifting(t)
+        lower, upper = -PROBLEM.bounds.lower(t), PROBLEM.bounds.upper(t)
+        s = hbar * np.stack([angles, rates], axis=-2)
+        assert np.array_equal(signals.S, constraint_transform(s, lower, upper))
+        assert np.array_equal(signals.gradient, constraint_transform_gradient(s, lower, upper))
+        c1, present, c2 = law.fuzzy_inputs(angles, rates)
+
+        def basis(inputs, present=True):   # (6): the product over the inputs present, lower then upper
+            low, up = (np.where(np.asarray(present)[..., None], m[..., 0], 1.0)
+                       for m in law.fuzzy.memberships(inputs[..., None]))
+            return 0.5 * np.concatenate([low.prod(axis=-2), up.prod(axis=-2)], axis=-1)
+
+        mu1, mu2 = basis(c1, present), basis(c2)
+        assert np.array_equal(signals.mu1, mu1) and np.array_equal(signals.mu2, mu2)
+
+
+def test_time_table_serves_the_values_of_a_single_evaluation() -> None:
+    """prepare() evaluates a block of stage times at once; a prepared time gives the bits of an unprepared one."""
+    prepared, fresh = ProposedLaw(PROBLEM), ProposedLaw(PROBLEM)
+    prepared.prepare(stage_times(2990, 3010, 1e-3), (3,))   # across T* = 3 s
+    rng = np.random.default_rng(6)
+    angles, rates = 0.3 * rng.normal(size=(3, 4, 3)), rng.normal(size=(3, 4, 3))
+    ctrl = rng.normal(size=(3, 4, 3, prepared.controller_size))
+    for t in (2990 * 1e-3 + 0.5e-3, 2999 * 1e-3 + 1e-3, 3005 * 1e-3):
+        a, b = prepared.signals(t, angles, rates, ctrl), fresh.signals(t, angles, rates, ctrl)
+        assert all(np.array_equal(getattr(a, f), getattr(b, f)) for f in ("S", "gradient", "beta1", "beta2", "mu1"))
+
+
+def test_lean_plant_is_the_public_acceleration_bit_for_bit() -> None:
+    plant = AttitudePlant(WU2025_MODEL, 50.0)
+    rng = np.random.default_rng(7)
+    rates, command = rng.normal(size=(3, 4, 3)), 80.0 * rng.normal(size=(3, 4, 3))
+    for t in (0.0, 2.7):
+        lean = plant.acceleration(rates, plant.saturate(command), plant.disturbance(np.array([t]), (3, 4, 3))[0])
+        assert np.array_equal(lean, attitude_acceleration(WU2025_MODEL, t, rates, command, 50.0))
 
 
 @settings(max_examples=200, deadline=None)

@@ -46,6 +46,24 @@ def test_shapes_and_finiteness_with_a_batch_axis():
     np.testing.assert_allclose(LAW.command(0.7, alone, ctrl[1]), command[1], rtol=1e-13)
 
 
+def test_lean_signals_are_the_composed_public_functions_bit_for_bit():
+    """signals() evaluates the leader through a time table and the memberships in one exp; the bits
+    must be those of leader_signals, _error and IT2FuzzySystem.basis."""
+    L1, L2, ctrl = batch(2)
+    for t in (0.0, 0.7, 5.0):
+        signals = LAW.signals(t, L1, L2, ctrl)
+        y0, y0_rate, y0_accel = leader(t)
+        k = LAW.degree[:, None]
+        z1 = LAW._error(L1, y0)
+        virtual = (-LAW.gains.c1 * z1 + np.einsum("ij,...jk->...ik", A, L2) + PIN[:, None] * y0_rate) / k
+        virtual_rate = (-LAW.gains.c1 * LAW._error(L2, y0_rate) + PIN[:, None] * y0_accel) / k
+        mu = np.broadcast_to(LAW.fuzzy.basis(L2)[..., None, :], signals.mu.shape)
+        for got, expected in ((signals.beta1, z1), (signals.virtual, virtual), (signals.beta2, L2 - virtual),
+                              (signals.virtual_rate, virtual_rate), (signals.barrier_gap, LAW.kb ** 2 - z1 * z1),
+                              (signals.mu, mu)):
+            assert np.array_equal(got, expected)
+
+
 def test_consensus_error_is_the_signed_neighbourhood_sum_on_raw_angles():
     t, L1 = 1.3, ANGLES + 0.3
     y0 = leader(t)[0]
