@@ -8,7 +8,8 @@ looked up through the design registry; the closed loops they run (:mod:`sims.con
 are modules of their own. :mod:`sims.it2_fuzzy` holds the interval type-2 fuzzy approximators, :mod:`sims.saturation`
 the input saturation and its smooth approximation. wu2025's quadrotor attitude loop:
 :mod:`sims.wu2025_plant`, :mod:`sims.wu2025_law`, :mod:`sims.wu2025_faetc` (the baseline),
-:mod:`sims.wu2025_triggering`, :mod:`sims.wu2025_times` (the time-only signals, by block), :mod:`sims.wu2025_loop`, :mod:`sims.wu2025_metrics`,
+:mod:`sims.wu2025_triggering`, :mod:`sims.wu2025_times` (the time-only signals, by block),
+:mod:`sims.wu2025_loop`, :mod:`sims.wu2025_metrics`,
 :mod:`sims.wu2025_plots` and the scenario :mod:`sims.wu2025_certificate`.
 """
 
