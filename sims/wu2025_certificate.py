@@ -68,7 +68,7 @@ def simulate_problem(problem: AttitudeProblem, *, t_end: float = DEFAULT_T_END, 
 
 
 def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None = None, t_end: float | None = None,
-                         progress: bool = False) -> AttitudeResult:
+                         progress: bool = False, baseline: bool = True) -> AttitudeResult:
     """Simulate an ``attitude-selftriggered`` certificate; write ``metrics.json``, the trajectory and the figures.
 
     Parameters
@@ -80,13 +80,19 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
         Horizon; default the certificate's ``[simulation] t_end``, else :data:`DEFAULT_T_END`.
     progress : bool
         Progress on stderr.
+    baseline : bool
+        Also run the baseline FAETC (default); a campaign that checks only the proposed law may
+        leave it out (its ``faetc`` rows and figures are then absent).
 
     Raises
     ------
     SpecError
-        A certificate of another design.
+        A certificate of another design, or a ``baseline`` that is not a bool.
     """
     from sims.wu2025_plots import plot_all
+
+    if not isinstance(baseline, bool):
+        raise SpecError("baseline", f"expected true or false, got {baseline!r}")
 
     if certificate.design != DESIGN_NAME:
         raise SpecError("certificate.design", f"expected {DESIGN_NAME!r}, got {certificate.design!r}")
@@ -94,7 +100,7 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     table = certificate.problem.get("simulation", {})
     horizon = float(t_end if t_end is not None else table.get("t_end", DEFAULT_T_END))
     dt = float(table.get("dt", DEFAULT_DT))
-    run = simulate_problem(problem, t_end=horizon, dt=dt, progress=stderr_progress(progress))
+    run = simulate_problem(problem, t_end=horizon, dt=dt, baseline=baseline, progress=stderr_progress(progress))
     metrics = attitude_metrics(run)
     metrics["design"] = DESIGN_NAME
     metrics["settling"] = _settling_comparison(problem, metrics, certificate.checks)

@@ -53,3 +53,16 @@ def test_cli_simulate_prints_the_scheme_table(short_certificate, tmp_path, capsy
     out = capsys.readouterr().out
     assert "VERIFIED" in out and "faetc" in out and "updates" in out
     assert (tmp_path / "run" / "metrics.json").exists()
+
+
+def test_without_the_baseline_the_proposed_schemes_are_unchanged(short_certificate, tmp_path) -> None:
+    """What the Monte Carlo campaign runs: the proposed law alone, with the full run's numbers."""
+    full = simulate_certificate(short_certificate).metrics["schemes"]
+    result = simulate_certificate(short_certificate, baseline=False, out_dir=tmp_path)
+    alone = result.metrics["schemes"]
+    assert set(alone) == SCHEMES - {"faetc"}
+    for name in alone:
+        assert json.dumps(alone[name], sort_keys=True) == json.dumps(full[name], sort_keys=True)
+    assert any(p.suffix == ".png" for p in result.paths)
+    with pytest.raises(SpecError, match="baseline"):
+        simulate_certificate(short_certificate, baseline="no")
