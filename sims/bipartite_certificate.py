@@ -137,7 +137,8 @@ def target_hull_distance(run: BipartiteRun, scenario: BipartiteScenario) -> np.n
     """Distance of each follower to its faction's target, ``(T, N)``: ``conv`` of the leaders' positions
     for C(1), its mirror ``−conv`` for C(2) (the faction signs of the active topology)."""
     N = scenario.n_followers
-    signs = np.array([scenario.blocks(int(k))[2] for k in run.topology])  # (T, N)
+    faction_signs = np.stack([scenario.blocks(k)[2] for k in range(len(scenario.topologies))])
+    signs = faction_signs[np.asarray(run.topology, dtype=int)]  # (T, N)
     return hull_distances(signs[:, :, None] * run.p[:, :N], run.p[:, N:])
 
 

@@ -142,32 +142,53 @@ class RBFLayer:
     bounds: Callable[[float], tuple[float, float]]
     width: Callable[[float], float]
     _grid: np.ndarray = field(init=False, repr=False, compare=False)
+    _last: list = field(init=False, repr=False, compare=False)  # [(t, d), kernel] of the last :meth:`_kernel`
 
     def __post_init__(self) -> None:
         if isinstance(self.neurons, bool) or not isinstance(self.neurons, (int, np.integer)) or self.neurons < 1:
             raise SpecError("rbf.neurons", f"expected an integer ≥ 1, got {self.neurons!r}")
         object.__setattr__(self, "_grid", np.linspace(0.0, 1.0, self.neurons))
+        object.__setattr__(self, "_last", [None, None])
 
     def activations(self, t: float, inputs: np.ndarray) -> np.ndarray:
-        """``δ(x, t)`` for every row of ``inputs`` (shape ``(N, 2n)``); returns ``(N, m)``."""
-        low, high = self.bounds(t)
-        return self._gaussians(inputs, low, high, float(self.width(t)))
+        """``δ(x, t)`` for every row of ``inputs`` (shape ``(N, d)``, ``d = 2n``); returns ``(N, m)``."""
+        weights, offset = self._kernel(t, inputs.shape[-1])
+        return self._gaussians(np.dot(self._features(inputs), weights) + offset)
 
     def activations_over(self, times: np.ndarray, inputs: np.ndarray) -> np.ndarray:
-        """:meth:`activations` at every sample at once: ``inputs`` ``(T, N, 2n)`` at ``times`` ``(T,)``;
-        returns ``(T, N, m)``, the values :meth:`activations` gives sample by sample."""
-        bounds = np.array([self.bounds(float(t)) for t in times], dtype=float).reshape(-1, 2)
-        width = np.array([float(self.width(float(t))) for t in times])
-        return self._gaussians(inputs, bounds[:, 0, None, None], bounds[:, 1, None, None], width[:, None, None])
+        """:meth:`activations` at every sample at once: ``inputs`` ``(T, N, d)`` at ``times`` ``(T,)``;
+        returns ``(T, N, m)``."""
+        d, m = inputs.shape[-1], self.neurons
+        kernels = [self._kernel(float(t), d) for t in times]
+        weights = np.array([w for w, _ in kernels]).reshape(-1, 2 * d, m)
+        offsets = np.array([o for _, o in kernels]).reshape(-1, 1, m)
+        return self._gaussians(self._features(inputs) @ weights + offsets)
 
-    def _gaussians(self, inputs: np.ndarray, low, high, width) -> np.ndarray:
-        # low, high, width: floats, or arrays broadcasting against the (…, N, m) result (one per sample).
-        centres = low + (high - low) * self._grid  # linspace(low, high, m): the same value in every coordinate
-        # ‖x − c·1‖² = ‖x‖² − 2c Σx + d c² because a centre has the same value c in all d coordinates:
-        # an (N, m) outer computation instead of an (N, m, d) one (this runs at every stage of every step).
-        squared = (np.sum(inputs * inputs, axis=-1)[..., None] - 2.0 * np.sum(inputs, axis=-1)[..., None] * centres
-                   + inputs.shape[-1] * centres * centres)
-        return np.exp(-np.maximum(squared, 0.0) / (2.0 * width * width))
+    def _kernel(self, t: float, d: int) -> tuple[np.ndarray, np.ndarray]:
+        # −‖x − c_k·1‖²/(2W²) = [x², x] @ weights + offset, since a centre has the same value c_k in all
+        # d coordinates: ‖x‖² − 2 c_k Σx + d c_k². One small product instead of an (N, m, d) array (this
+        # runs at every stage of every step). The last kernel is kept: ROS2 evaluates the network twice
+        # at each time (a step's second stage and the next node).
+        key, kernel = self._last
+        if key == (t, d):
+            return kernel
+        low, high = self.bounds(t)
+        centres = low + (high - low) * self._grid  # linspace(low, high, m)
+        width = float(self.width(t))
+        scale = -0.5 / (width * width)
+        weights = np.empty((2 * d, self.neurons))
+        weights[:d], weights[d:] = scale, (-2.0 * scale) * centres
+        kernel = (weights, (scale * d) * (centres * centres))
+        self._last[:] = [(t, d), kernel]
+        return kernel
+
+    @staticmethod
+    def _features(inputs: np.ndarray) -> np.ndarray:
+        return np.concatenate([inputs * inputs, inputs], axis=-1)
+
+    @staticmethod
+    def _gaussians(exponent: np.ndarray) -> np.ndarray:
+        return np.exp(np.minimum(exponent, 0.0))  # ‖x − c‖² ≥ 0, up to rounding
 
 
 def kang2025_rbf() -> RBFLayer:

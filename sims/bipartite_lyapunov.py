@@ -103,7 +103,7 @@ def _activations(run: Any, scenario: BipartiteScenario, t: np.ndarray) -> np.nda
     if p.shape[:2] != (t.size, scenario.p0.shape[0]) or v.shape != p.shape:
         raise DimensionError("run.p", f"expected shape (T={t.size}, N+M={scenario.p0.shape[0]}, n) for p and v, "
                                       f"got {p.shape} and {v.shape}")
-    return np.stack([scenario.rbf.activations(float(tk), np.hstack([p[k, :N], v[k, :N]])) for k, tk in enumerate(t)])
+    return scenario.rbf.activations_over(t, np.concatenate([p[:, :N], v[:, :N]], axis=2))  # (T, N, m)
 
 
 def fit_ideal_weights(run: Any, scenario: BipartiteScenario, *, ridge: float = 1e-8) -> IdealWeights:

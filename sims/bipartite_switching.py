@@ -19,8 +19,10 @@ with the protocol of kang2025 §3 written for follower ``i`` in physical coordin
 * (22) with the regularisation of Remark 7:
   ``u_i = −φ_i − (Λ_i + Θ_i) φ_i / (‖φ_i‖² + e) − ϰ sign(φ_i) − θ̂_iᵀ δ_i``.
 
-The laws and the network are :mod:`sims.bipartite_laws`'s. The RBF network (15) has ``m`` Gaussian units ``δ_k = exp(−‖x_i − c_k(t)‖² / (2 W_k(t)²))``; the
-centres and widths are functions of time (:class:`RBFLayer`). The topology switches every dwell
+The laws and the network are :mod:`sims.bipartite_laws`'s; the right-hand side, ROS2's stiff block and
+the recorded signals are evaluated by :mod:`sims._bipartite_loop`. The RBF network (15) has ``m``
+Gaussian units ``δ_k = exp(−‖x_i − c_k(t)‖² / (2 W_k(t)²))``; the centres and widths are functions of
+time (:class:`RBFLayer`). The topology switches every dwell
 time ``T_c`` through the list of topologies, cyclically (kang2025 §4: 1, 2, 1, 2, …) or as a given
 ``schedule``; the switching
 instants must be grid nodes, and the active topology is updated in the engine's ``on_step`` hook, so

@@ -207,3 +207,41 @@ def test_schedule_picks_the_topology_of_each_interval() -> None:
         scenario(schedule=(0, 2))
     with pytest.raises(SpecError, match="^gains"):
         scenario(gains="fast")
+
+
+# ---------------------------------------------------------------------------
+# The batched forms: the run's signals and the network at every sample at once
+# ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("controller", ["proposed", "conventional"])
+def test_recorded_signals_are_the_law_sample_by_sample(controller) -> None:
+    from sims.bipartite_laws import ConventionalGains
+    from sims.bipartite_switching import _Loop
+
+    s = scenario() if controller == "proposed" else scenario(gains=ConventionalGains.conventional_like(GAINS))
+    run = simulate_bipartite(s, dt=0.01, t_end=0.2)  # four switches
+    loop, N = _Loop(s), s.n_followers
+    for k, (t, z) in enumerate(zip(run.t, run.trajectory.x)):
+        loop.index = s.topology_index(float(t))
+        p, v, u, _, estimate = loop.parts(float(t), z)
+        _, _, Y, weights = s.blocks(loop.index)
+        np.testing.assert_allclose(run.control[k], u, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(run.estimate[k], estimate, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(run.uncertainty[k], s.amplitude * v[:N] * np.sin(s.frequency * p[:N, 1:2]),
+                                   rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(run.p_error[k], Y[:, None] * (p[:N] + weights @ p[N:]), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(run.v_error[k], Y[:, None] * (v[:N] + weights @ v[N:]), rtol=1e-12, atol=1e-12)
+        assert run.topology[k] == loop.index and np.array_equal(run.p[k], p) and np.array_equal(run.v[k], v)
+
+
+def test_network_is_the_gaussian_of_each_centre() -> None:
+    rbf = kang2025_rbf()
+    rng = np.random.default_rng(5)
+    times, inputs = np.array([0.0, 0.3, 0.3, 7.0]), rng.normal(scale=3.0, size=(4, 8, 4))
+    batch = rbf.activations_over(times, inputs)
+    for t, x, delta in zip(times, inputs, batch):
+        low, high = rbf.bounds(t)
+        centres = np.linspace(low, high, rbf.neurons)
+        expected = np.exp(-((x[:, None, :] - centres[None, :, None]) ** 2).sum(axis=2) / (2 * rbf.width(t) ** 2))
+        np.testing.assert_allclose(rbf.activations(t, x), expected, rtol=1e-12, atol=1e-300)
+        np.testing.assert_allclose(delta, expected, rtol=1e-12, atol=1e-300)
