@@ -70,6 +70,9 @@ def build_parser() -> argparse.ArgumentParser:
                        help="worker processes of the local cluster (default: the machine's cores)")
     sweep.add_argument("--resume", action="store_true", help="continue DIR's table, skipping the points done")
     sweep.add_argument("--limit", type=int, default=None, metavar="N", help="run only the first N points")
+    sweep.add_argument("--batch", type=int, default=None, metavar="K",
+                       help="points per task (default: the campaign's batch); draws of one task are "
+                            "integrated together where the scenario can")
     sweep.add_argument("--format", choices=("csv", "parquet"), default="csv",
                        help="parquet also writes DIR/results.parquet (needs pyarrow)")
     sweep.add_argument("--no-plots", action="store_true", help="skip the plots")
@@ -318,7 +321,7 @@ def _run_sweep(args: argparse.Namespace) -> int:
     bar = None if args.quiet or args.json else ProgressBar()
     note = None if bar is None else (lambda text: print(f"  … {text}", file=sys.stderr, flush=True))
     run = run_campaign(spec, out, scheduler=args.scheduler, workers=args.workers, resume=args.resume,
-                       limit=args.limit, fmt=args.format, progress=bar, note=note)
+                       limit=args.limit, fmt=args.format, batch=args.batch, progress=bar, note=note)
     from lmi_design.campaign.store import ResultStore
 
     rows = ResultStore.read_rows(run.folder)

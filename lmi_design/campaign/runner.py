@@ -1,10 +1,11 @@
 """Run a campaign on Dask: a local cluster by default, or an existing scheduler unchanged.
 
-Each point is one :func:`~lmi_design.campaign.task.run_point` task. At most a few tasks per
-worker thread are in flight at once (a million-point campaign needs no million futures), and each
-result is written to the table as soon as it arrives. Dask re-runs a lost worker's tasks
-(``distributed.scheduler.allowed-failures``); a task that loses its worker more often than that is
-recorded as ``lost`` and the campaign goes on.
+Each task is :func:`~lmi_design.campaign.task.run_points` on ``batch`` points (one by default;
+more pays for tiny tasks, and lets a scenario integrate many draws in one vectorised run). At most
+a few tasks per worker thread are in flight at once (a million-point campaign needs no million
+futures), and each task's rows are written to the table as soon as it returns. Dask re-runs a lost
+worker's tasks (``distributed.scheduler.allowed-failures``); a task that loses its worker more
+often than that has its points recorded as ``lost`` and the campaign goes on.
 
 The local default is a ``LocalCluster`` of worker *processes*, one thread each, as many as the
 machine has cores: the tasks are Python-heavy (cvxpy's canonicalisation, RK4 loops), so threads in
@@ -31,7 +32,7 @@ from lmi_design.campaign.points import CampaignPoint, canonical_json, expand_poi
 from lmi_design.campaign.progress import Progress
 from lmi_design.campaign.spec import CampaignSpec, load_campaign
 from lmi_design.campaign.store import ResultStore, columns_for
-from lmi_design.campaign.task import PointResult, run_point
+from lmi_design.campaign.task import PointResult, run_points
 from lmi_design.certificate import write_certificate
 from lmi_design.registry import get_design
 from stability.errors import SpecError
@@ -85,8 +86,13 @@ class CampaignRun:
 
 
 def campaign_digest(spec: CampaignSpec) -> str:
-    """``sha256:`` of the whole campaign (its folder is refused to another campaign on resume)."""
-    return "sha256:" + hashlib.sha256(canonical_json(dataclasses.asdict(spec)).encode()).hexdigest()
+    """``sha256:`` of the whole campaign (its folder is refused to another campaign on resume).
+
+    ``batch`` is left out: how the points are cut into tasks does not change what they are.
+    """
+    table = dataclasses.asdict(spec)
+    del table["batch"]
+    return "sha256:" + hashlib.sha256(canonical_json(table).encode()).hexdigest()
 
 
 def _check_simulate_options(spec: CampaignSpec) -> None:
@@ -180,7 +186,7 @@ def _client(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
 
 def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathLike, *,
                  scheduler: str | None = None, workers: int | None = None, resume: bool = False,
-                 limit: int | None = None, fmt: str = "csv",
+                 limit: int | None = None, fmt: str = "csv", batch: int | None = None,
                  progress: Callable[[Progress], None] | None = None,
                  note: Callable[[str], None] | None = None) -> CampaignRun:
     """Run every point of ``campaign`` (or its first ``limit``) and stream the rows to ``out``.
@@ -201,6 +207,9 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
         Run only the points with index below ``limit``.
     fmt : {"csv", "parquet"}
         ``parquet`` also writes ``results.parquet`` at the end.
+    batch : int, optional
+        Points per task (default the campaign's ``batch``): :func:`~lmi_design.campaign.task.run_points`
+        runs them in one task, and integrates their draws together where the scenario can.
     progress : callable, optional
         Called with a :class:`Progress` after every point.
     note : callable, optional
@@ -218,6 +227,8 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
         raise SpecError("--limit", f"expected an integer >= 1, got {limit!r}")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise SpecError("--workers", f"expected an integer >= 1, got {workers!r}")
+    if batch is not None and (isinstance(batch, bool) or not isinstance(batch, int) or batch < 1):
+        raise SpecError("--batch", f"expected an integer >= 1 (points per task), got {batch!r}")
     if scheduler is not None and workers is not None:
         raise SpecError("--workers", "sizes the local cluster only; an existing scheduler keeps its workers")
     if fmt == "parquet":
@@ -249,6 +260,14 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
             return point
         return None
 
+    def next_chunk(first: CampaignPoint | None = None) -> list[CampaignPoint]:
+        # `size` points not yet done (fewer at the end): one task
+        chunk = [first] if first is not None else []
+        while len(chunk) < size and (point := next_point()) is not None:
+            chunk.append(point)
+        return chunk
+
+    size = spec.batch if batch is None else batch
     first = next_point()
     client = cluster = None
     address, threads = "none (nothing to run)", 0
@@ -266,36 +285,39 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
             # one copy of the base certificate per worker, not one per task
             shared = client.scatter(base, broadcast=True) if base is not None else None
 
-            def submit(point: CampaignPoint) -> None:
-                future = client.submit(run_point, point, shared, key=f"point-{point.index}-{point.digest[7:23]}",
-                                       pure=False)
-                in_flight[future.key] = point
+            def submit(chunk: list[CampaignPoint]) -> None:
+                head = chunk[0]
+                key = f"points-{head.index}-{len(chunk)}-{head.digest[7:23]}"
+                future = client.submit(run_points, chunk, shared, key=key, pure=False)
+                in_flight[future.key] = chunk
                 pending.add(future)
 
-            submit(first)
-            while len(in_flight) < 4 * threads and (point := next_point()) is not None:
-                submit(point)
+            submit(next_chunk(first))
+            # a few tasks per worker thread in flight (two when each is a batch of many points)
+            while len(in_flight) < (4 if size == 1 else 2) * threads and (chunk := next_chunk()):
+                submit(chunk)
             for future in pending:
-                point = in_flight.pop(future.key)
+                chunk = in_flight.pop(future.key)
                 try:
-                    result = future.result()
+                    results = future.result()
                 except Exception as exc:  # noqa: BLE001 — a lost worker (KilledWorker) or a scheduler error
-                    result = PointResult(index=point.index, digest=point.digest, status="lost",
-                                         reason=f"{type(exc).__name__}: {exc}")
+                    results = [PointResult(index=point.index, digest=point.digest, status="lost",
+                                           reason=f"{type(exc).__name__}: {exc}") for point in chunk]
                 finally:
                     future.release()
-                path = None
-                if result.certificate is not None:
-                    path = f"certificates/{result.certificate_digest.split(':')[-1][:16]}.json"
-                    write_certificate(result.certificate, store.folder / path)
-                store.append(_row(spec, point, result, path))
-                ran += 1
-                failed += result.status != "ok"
+                for point, result in zip(chunk, results):
+                    path = None
+                    if result.certificate is not None:
+                        path = f"certificates/{result.certificate_digest.split(':')[-1][:16]}.json"
+                        write_certificate(result.certificate, store.folder / path)
+                    store.append(_row(spec, point, result, path))
+                    ran += 1
+                    failed += result.status != "ok"
                 if progress is not None:
                     progress(Progress(total=total, skipped=skipped, done=ran, failed=failed,
                                       elapsed=time.perf_counter() - started))
-                if (point := next_point()) is not None:
-                    submit(point)
+                if chunk := next_chunk():
+                    submit(chunk)
     finally:
         store.close()
         if client is not None:

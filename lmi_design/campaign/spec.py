@@ -11,6 +11,8 @@ A campaign file is TOML::
     outputs = ["bounds.decay"]          # dotted names given their own column (optional)
     design_once = false                 # true: design the base once; each point re-verifies those
                                         # gains on its own config, then simulates (Monte Carlo)
+    batch = 1                           # points per task; a scenario with simulate_certificates
+                                        # integrates a task's draws together (--batch overrides)
 
     [[grid]]                            # the grid: the product of the axes, the last one fastest
     key = "delays.tau2"
@@ -60,7 +62,7 @@ MODES = ("set", "scale", "add")
 DISTRIBUTIONS = ("uniform", "normal", "drop_rows", "drop_entries")
 RELATIONS = ("<=", "<", ">=", ">")
 _SECTIONS = {"campaign", "grid", "random", "check", "simulate"}
-_CAMPAIGN_KEYS = {"name", "design", "example", "base", "run", "seed", "solver", "outputs", "design_once"}
+_CAMPAIGN_KEYS = {"name", "design", "example", "base", "run", "seed", "solver", "outputs", "design_once", "batch"}
 
 
 def _text(value: Any, name: str, choices: tuple[str, ...] | None = None) -> str:
@@ -232,6 +234,9 @@ class CampaignSpec:
     ``design_once``: the base config is designed once and every point keeps those gains; its
     certificate is the base one with the point's problem, re-verified from scratch (so a point whose
     varied keys the gains do not cover is ``not_verified``, never simulated as if certified).
+    ``batch``: points per Dask task (:func:`lmi_design.campaign.task.run_points`). It decides how the
+    work is cut, not what a point is: it is in neither a point's digest nor the campaign's, so a
+    resume may use another one.
 
     Examples
     --------
@@ -249,6 +254,7 @@ class CampaignSpec:
     solver: str | None = None
     outputs: tuple[str, ...] = ()
     design_once: bool = False
+    batch: int = 1
     grid: tuple[GridAxis, ...] = ()
     draws: int = 0
     vary: tuple[RandomVary, ...] = ()
@@ -264,6 +270,8 @@ class CampaignSpec:
             raise SpecError("random.draws", f"expected an integer >= 0, got {self.draws!r}")
         if not isinstance(self.design_once, bool):
             raise SpecError("campaign.design_once", f"expected true or false, got {self.design_once!r}")
+        if isinstance(self.batch, bool) or not isinstance(self.batch, int) or self.batch < 1:
+            raise SpecError("campaign.batch", f"expected an integer >= 1 (points per task), got {self.batch!r}")
         if self.design_once and self.run == "design":
             raise SpecError("campaign.design_once", "expected run = 'simulate' or 'both' (design once, then "
                                                     "verify and simulate each point), got run = 'design'")
@@ -333,7 +341,7 @@ class CampaignSpec:
             raise SpecError("campaign.outputs", f"expected a list of dotted names, got {outputs!r}")
         return cls(name=_text(head.get("name", design), "campaign.name"), design=design, base=base,
                    run=head.get("run", "design"), seed=head.get("seed", 0), solver=head.get("solver"),
-                   design_once=head.get("design_once", False),
+                   design_once=head.get("design_once", False), batch=head.get("batch", 1),
                    outputs=tuple(outputs), grid=tuple(GridAxis.from_dict(a, k) for k, a in enumerate(grid)),
                    draws=random.get("draws", 0), vary=tuple(RandomVary.from_dict(v, k) for k, v in enumerate(vary)),
                    checks=tuple(BoundCheck(name=c.get("name", f"check{k}"), measured=c.get("measured"),

@@ -15,14 +15,14 @@ import os
 import socket
 import time
 import traceback
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from lmi_design.campaign.points import CampaignPoint
 from stability.errors import GraphError, MatrixValidationError, SolverError, SpecError
 
-__all__ = ["PointResult", "run_point", "flatten", "STATUSES"]
+__all__ = ["PointResult", "run_point", "run_points", "flatten", "STATUSES"]
 
 #: Every status a row may have (``lost``: the worker died more often than Dask retries).
 STATUSES = ("ok", "infeasible", "invalid", "not_verified", "diverged", "failed", "lost")
@@ -124,6 +124,143 @@ def rebase(certificate: Any, design: str, config: Mapping[str, Any]) -> Any:
     return certificate.replace(problem=problem, verification={})
 
 
+def _simulator(point: CampaignPoint) -> Any:
+    from lmi_design.registry import get_design
+
+    return importlib.import_module(get_design(point.design).scenario)
+
+
+class _Point:
+    """One point on its way through :func:`run_points`: designed (or rebased), verified, then simulated.
+
+    Each stage either leaves the point pending (``self.done`` None) or settles it with a
+    :class:`PointResult`; a point's own trouble never escapes as an exception.
+    """
+
+    def __init__(self, point: CampaignPoint) -> None:
+        self.point = point
+        self.timings = {"design_s": 0.0, "verify_s": 0.0, "simulate_s": 0.0}
+        self.certificate: Any = None
+        self.kept: dict[str, Any] = {}
+        self.done: PointResult | None = None
+
+    @property
+    def simulates(self) -> bool:
+        return self.done is None and self.point.run in ("simulate", "both")
+
+    def settle(self, status: str, reason: str = "", **extra: Any) -> None:
+        # the point's own stages: in a batch, the time spent on the other points is not its own
+        self.timings["total_s"] = sum(self.timings.values())
+        self.done = PointResult(index=self.point.index, digest=self.point.digest, status=status, reason=reason,
+                                timings=dict(self.timings), worker=_worker(), **extra)
+
+    def guarded(self, stage: Any, *args: Any) -> None:
+        try:
+            stage(*args)
+        except (SpecError, GraphError, MatrixValidationError) as exc:
+            self.settle("invalid", f"{type(exc).__name__}: {exc}")
+        except SolverError as exc:
+            self.settle("failed", f"SolverError: {exc}")
+        except Exception as exc:  # noqa: BLE001 — any other trouble of this point is recorded, not raised
+            where = traceback.extract_tb(exc.__traceback__)[-1]
+            self.settle("failed", f"{type(exc).__name__}: {exc} (at {os.path.basename(where.filename)}:{where.lineno})")
+
+    def design(self, base_certificate: Any, verified: dict[str, Any]) -> None:
+        from lmi_design.pipeline import design_config
+        from lmi_design.verify import verify
+
+        point, started = self.point, time.perf_counter()
+        if base_certificate is not None:
+            certificate = rebase(base_certificate, point.design, point.config)
+        else:
+            outcome = design_config(point.design, point.config, solver=point.solver)
+            if outcome.certificate is None:
+                self.timings["design_s"] = time.perf_counter() - started
+                self.settle("infeasible", outcome.message)
+                return
+            certificate = outcome.certificate
+        self.timings["design_s"] = time.perf_counter() - started
+        self.certificate = certificate
+        self.kept = {"values": {**flatten(certificate.bounds, "bounds"), **flatten(certificate.gains, "gains")},
+                     "certificate": certificate}
+        if point.run in ("design", "both") or base_certificate is not None:
+            mark = time.perf_counter()
+            # Verification is a function of the certificate alone: points of one task whose
+            # certificates are identical (same digest) share one report.
+            report = verified.get(certificate.digest)
+            if report is None:
+                report = verified[certificate.digest] = verify(certificate)
+            self.timings["verify_s"] = time.perf_counter() - mark
+            if not report.verified:
+                self.settle("not_verified", f"{report.verdict.value}: {report.message}", **self.kept)
+                return
+        if not self.simulates:
+            self.settle("ok", **self.kept)
+
+    def simulate_alone(self) -> None:
+        mark = time.perf_counter()
+        simulated = _simulator(self.point).simulate_certificate(self.certificate, out_dir=None,
+                                                                **self.point.simulate_options)
+        self.finish(dict(simulated.metrics), time.perf_counter() - mark)
+
+    def finish(self, metrics: dict, seconds: float) -> None:
+        self.timings["simulate_s"] = seconds
+        self.kept["values"].update(flatten(metrics, "metrics"))
+        if metrics.get("diverged") is True:
+            self.settle("diverged", f"the simulation diverged at t = {metrics.get('diverged_at')}", **self.kept)
+        else:
+            self.settle("ok", **self.kept)
+
+
+def run_points(points: Sequence[CampaignPoint], base_certificate: Any = None) -> list[PointResult]:
+    """Run several points in one task: each designed (or rebased) and verified on its own, then the
+    ones to simulate simulated together.
+
+    When the design's scenario module offers ``simulate_certificates(certificates, **options)``
+    (one vectorised integration of many draws, equal to its ``simulate_certificate`` run by run up
+    to rounding), the verified points that share their ``[simulate]`` options go through it in one
+    call; each gets ``simulate_s`` = the call's time shared equally. If that call raises, each
+    point is simulated alone, so that one point's trouble is its own row. Without it, each point is
+    simulated alone (:func:`run_point` then does the same as here).
+
+    Examples
+    --------
+    >>> from lmi_design.campaign.spec import CampaignSpec
+    >>> from lmi_design.campaign.points import expand_points
+    >>> spec = CampaignSpec.from_dict({"campaign": {"design": "formation-uav-ugv"},
+    ...                                "grid": [{"key": "ugv.R_in", "values": [3.0, 7.0]}]})
+    >>> [r.status for r in run_points(list(expand_points(spec)))]
+    ['ok', 'invalid']
+    """
+    stages = [_Point(point) for point in points]
+    verified: dict[str, Any] = {}
+    for stage in stages:
+        stage.guarded(stage.design, base_certificate, verified)
+    groups: dict[tuple[str, str], list[_Point]] = {}
+    for stage in stages:
+        if stage.simulates:
+            groups.setdefault((stage.point.design, stage.point.simulate_json), []).append(stage)
+    for group in groups.values():
+        batched = getattr(_simulator(group[0].point), "simulate_certificates", None) if len(group) > 1 else None
+        if batched is not None:
+            mark = time.perf_counter()
+            try:
+                metrics = batched([s.certificate for s in group], **group[0].point.simulate_options)
+                if len(metrics) != len(group):
+                    raise RuntimeError(f"simulate_certificates returned {len(metrics)} results for {len(group)} "
+                                       "certificates")
+            except Exception:  # noqa: BLE001 — then each point alone, so that the trouble is its own row
+                batched = None
+            else:
+                share = (time.perf_counter() - mark) / len(group)
+                for stage, values in zip(group, metrics):
+                    stage.guarded(stage.finish, dict(values), share)
+        if batched is None:
+            for stage in group:
+                stage.guarded(stage.simulate_alone)
+    return [stage.done for stage in stages]
+
+
 def run_point(point: CampaignPoint, base_certificate: Any = None) -> PointResult:
     """Design (and verify, and simulate, as ``point.run`` says) one point.
 
@@ -140,52 +277,4 @@ def run_point(point: CampaignPoint, base_certificate: Any = None) -> PointResult
     >>> [(r.status, r.values.get("bounds.estimator_time")) for r in map(run_point, expand_points(spec))]
     [('ok', 3.1416), ('invalid', None)]
     """
-    from lmi_design.pipeline import design_config
-    from lmi_design.registry import get_design
-    from lmi_design.verify import verify
-
-    started = time.perf_counter()
-    timings = {"design_s": 0.0, "verify_s": 0.0, "simulate_s": 0.0}
-    digest = point.digest
-
-    def result(status: str, reason: str = "", **extra: Any) -> PointResult:
-        timings["total_s"] = time.perf_counter() - started
-        return PointResult(index=point.index, digest=digest, status=status, reason=reason, timings=dict(timings),
-                           worker=_worker(), **extra)
-
-    try:
-        if base_certificate is not None:
-            certificate = rebase(base_certificate, point.design, point.config)
-        else:
-            outcome = design_config(point.design, point.config, solver=point.solver)
-            if outcome.certificate is None:
-                timings["design_s"] = time.perf_counter() - started
-                return result("infeasible", outcome.message)
-            certificate = outcome.certificate
-        timings["design_s"] = time.perf_counter() - started
-        values = {**flatten(certificate.bounds, "bounds"), **flatten(certificate.gains, "gains")}
-        kept = {"values": values, "certificate": certificate}
-        if point.run in ("design", "both") or base_certificate is not None:
-            mark = time.perf_counter()
-            report = verify(certificate)
-            timings["verify_s"] = time.perf_counter() - mark
-            if not report.verified:
-                return result("not_verified", f"{report.verdict.value}: {report.message}", **kept)
-        if point.run in ("simulate", "both"):
-            mark = time.perf_counter()
-            scenario = importlib.import_module(get_design(point.design).scenario)
-            simulated = scenario.simulate_certificate(certificate, out_dir=None, **point.simulate_options)
-            timings["simulate_s"] = time.perf_counter() - mark
-            metrics = dict(simulated.metrics)
-            values.update(flatten(metrics, "metrics"))
-            if metrics.get("diverged") is True:
-                return result("diverged", f"the simulation diverged at t = {metrics.get('diverged_at')}", **kept)
-        return result("ok", **kept)
-    except (SpecError, GraphError, MatrixValidationError) as exc:
-        return result("invalid", f"{type(exc).__name__}: {exc}")
-    except SolverError as exc:
-        return result("failed", f"SolverError: {exc}")
-    except Exception as exc:  # noqa: BLE001 — any other trouble of this point is recorded, not raised
-        where = traceback.extract_tb(exc.__traceback__)[-1]
-        return result("failed", f"{type(exc).__name__}: {exc} (at {os.path.basename(where.filename)}:{where.lineno})")
-
+    return run_points([point], base_certificate)[0]
