@@ -7,6 +7,7 @@ Two campaigns, both small and fast so that the per-task overhead shows:
 * ``simulate``: the same design once, then 24 seeded draws of the UGVs' start, each verified and
   simulated for 1 s (about 0.3 s each).
 
+Each runs one point a task, and (the last two rows) eight points a task (``batch = 8``).
 Columns: points, wall time, points per second, the summed task time, and the overhead per task,
 ``(wall × workers − Σ task time) / points``: the time a worker spends on anything but the task
 (scheduling, serialisation, the result's row and certificate written by the client), plus the
@@ -85,7 +86,7 @@ def _measure(table: dict, folder: Path, **where: object) -> tuple[int, float, fl
 
 def main() -> None:
     root = Path(tempfile.mkdtemp(prefix="campaign_bench_"))
-    header = (f"{'campaign':<10}{'cluster':<24}{'workers':>8}{'points':>8}{'wall [s]':>10}{'pts/s':>8}"
+    header = (f"{'campaign':<10}{'cluster':<30}{'workers':>8}{'points':>8}{'wall [s]':>10}{'pts/s':>8}"
               f"{'Σ task [s]':>12}{'overhead/task [s]':>19}{'start-up [s]':>14}")
     lines = [header, "-" * len(header)]
     address, processes = _loopback(root)
@@ -93,12 +94,16 @@ def main() -> None:
         for name, table in (("design", DESIGN), ("simulate", SIMULATE)):
             settings = [(f"local, {n} process{'es' if n > 1 else ''}", {"workers": n}) for n in (1, 2, 4)]
             settings.append(("loopback scheduler", {"scheduler": address}))
+            # eight points a task: the per-task overhead paid once for eight (no vectorised draws here,
+            # formation-uav-ugv has no simulate_certificates)
+            settings += [("local, 2 processes, batch 8", {"workers": 2, "batch": 8}),
+                         ("loopback, batch 8", {"scheduler": address, "batch": 8})]
             for label, where in settings:
                 folder = root / f"{name}-{label.replace(' ', '_').replace(',', '')}"
                 points, wall, busy, workers = _measure(table, folder, **where)
                 overhead = (wall * workers - busy) / points
                 startup = _startup(where["workers"]) if "workers" in where else float("nan")
-                lines.append(f"{name:<10}{label:<24}{workers:>8}{points:>8}{wall:>10.2f}{points / wall:>8.2f}"
+                lines.append(f"{name:<10}{label:<30}{workers:>8}{points:>8}{wall:>10.2f}{points / wall:>8.2f}"
                              f"{busy:>12.2f}{overhead:>19.3f}{startup:>14.2f}")
                 shutil.rmtree(folder)
     finally:

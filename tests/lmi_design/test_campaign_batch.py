@@ -14,10 +14,9 @@ from pathlib import Path
 
 import pytest
 
-from lmi_design.campaign import CampaignSpec, expand_points, run_campaign, run_point
+from lmi_design.campaign import CampaignSpec, expand_points, run_campaign, run_point, run_points
 from lmi_design.campaign import task as task_module
 from lmi_design.campaign.runner import campaign_digest
-from lmi_design.campaign.task import run_points
 from lmi_design.cli import main
 from lmi_design.registry import example_text
 from stability.errors import SpecError
