@@ -40,7 +40,7 @@ from stability.errors import DimensionError, SpecError
 from stability.xiong2025_example import XIONG2025_PARAMETERS, Xiong2025Parameters
 
 __all__ = ["ConsensusSetting", "ObserverRun", "ConsensusRun", "simulate_observer", "simulate_followers",
-           "simulate_consensus", "COMPENSATIONS"]
+           "simulate_consensus", "COMPENSATIONS", "observer_options", "observer_run"]
 
 #: The four controllers of §4, in the order of the metrics: ASDE, ACDN, CDN, NBCDC.
 COMPENSATIONS = (Compensation.ASDE, Compensation.ACDN, Compensation.CDN, Compensation.NBCDC)
@@ -247,6 +247,29 @@ def simulate_observer(setting: ConsensusSetting, *, dt: float = 2e-5, t_end: flo
     -------
     ObserverRun
     """
+    options = observer_options(setting, dt=dt, t_end=t_end, record_dt=record_dt)
+    x0, _, xhat = setting.initial_state()
+    # composed from the validating public functions, an evaluation took 0.7 ms (sims._xiong2025_stage1)
+    rhs = stage1_rhs(setting)
+
+    if progress:
+        progress(f"leader and DFTO: RK4, dt = {options.dt:g} s, t_end = {options.t_end:g} s")
+    trajectory = simulate(rhs, np.concatenate([x0, [0.0], xhat.ravel()]), options=options,
+                          on_step=_reporter(progress, "leader and DFTO", options.t_end))
+    return observer_run(setting, trajectory.t, trajectory.x, options.dt, trajectory.diverged_at)
+
+
+def observer_options(setting: ConsensusSetting, *, dt: float, t_end: float,
+                     record_dt: float | None = None) -> SimulationOptions:
+    """The engine's options of :func:`simulate_observer` (and of its batched form,
+    :mod:`sims._xiong2025_batch`), its arguments validated.
+
+    Raises
+    ------
+    SpecError
+        ``record_dt`` not a multiple of ``dt``, ``t_end`` not one of ``record_dt``, or (scenario 2)
+        the step time 3.5 s off the grid.
+    """
     dt = finite_number(dt, "dt", low=0.0)
     t_end = finite_number(t_end, "t_end", low=0.0)
     record_dt = dt if record_dt is None else finite_number(record_dt, "record_dt", low=0.0)
@@ -254,20 +277,15 @@ def simulate_observer(setting: ConsensusSetting, *, dt: float = 2e-5, t_end: flo
     _steps(t_end, record_dt, "record_dt", "t_end")
     if setting.scenario == 2:
         _steps(3.5, dt, "dt", "the step time 3.5")
-    arm, n = setting.arm, setting.n_followers
-    x0, _, xhat = setting.initial_state()
-    # composed from the validating public functions, an evaluation took 0.7 ms (sims._xiong2025_stage1)
-    rhs = stage1_rhs(setting)
+    return SimulationOptions(dt=dt, t_end=t_end, record_every=every)
 
-    if progress:
-        progress(f"leader and DFTO: RK4, dt = {dt:g} s, t_end = {t_end:g} s")
-    trajectory = simulate(rhs, np.concatenate([x0, [0.0], xhat.ravel()]),
-                          options=SimulationOptions(dt=dt, t_end=t_end, record_every=every),
-                          on_step=_reporter(progress, "leader and DFTO", t_end))
-    y = trajectory.x
+
+def observer_run(setting: ConsensusSetting, t: np.ndarray, y: np.ndarray, dt: float,
+                 diverged_at: float | None) -> ObserverRun:
+    """The :class:`ObserverRun` of stage-1 records ``y = (x_0, r, x̂)`` (one row per time of ``t``)."""
     r = y[:, 3]
-    u0 = plant.leader_input(y[:, :3], setting.reference(trajectory.t, r), arm)
-    return ObserverRun(trajectory.t, y[:, :3], r, y[:, 4:].reshape(-1, n, 3), u0, dt, trajectory.diverged_at)
+    u0 = plant.leader_input(y[:, :3], setting.reference(t, r), setting.arm)
+    return ObserverRun(t, y[:, :3], r, y[:, 4:].reshape(-1, setting.n_followers, 3), u0, dt, diverged_at)
 
 
 @dataclass(frozen=True, eq=False)

@@ -10,6 +10,9 @@ From a :class:`sims.xiong2025_loop.ConsensusRun`:
 * the FTDO's error ``d̂_ij − d_ij`` per channel, after the first half of the run, and its
   convergence time.
 
+Of a run of the leader and the DFTO alone (:class:`sims.xiong2025_loop.ObserverRun`, no follower
+simulated), :func:`observer_metrics` gives the DFTO's numbers only.
+
 A convergence time is the last time the error exceeds the threshold (:func:`sims.metrics.settling_time`,
 interpolated between records); it is ``None`` when the error still exceeds it at the end (not converged).  The paper
 does not say which threshold its "converges within 1.2 s" and "within 2.3 s" use; the default
@@ -24,13 +27,13 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from sims.xiong2025_loop import ConsensusRun
+from sims.xiong2025_loop import ConsensusRun, ObserverRun
 from sims.xiong2025_plant import DISTURBANCE_AMPLITUDES
 from sims.metrics import itae, settling_time
 from stability._checks import finite_number
 from stability.errors import SpecError
 
-__all__ = ["convergence_time", "ControllerMetrics", "ConsensusMetrics", "consensus_metrics",
+__all__ = ["convergence_time", "ControllerMetrics", "ConsensusMetrics", "consensus_metrics", "observer_metrics",
            "PAPER_CLAIMS", "paper_comparison", "TRACKING_THRESHOLD", "TRACKING_THRESHOLDS", "FTDO_RELATIVE_THRESHOLD"]
 
 #: Default threshold of the tracking and DFTO convergence times [rad] (ours; the paper gives none).
@@ -113,7 +116,8 @@ class ConsensusMetrics:
     Attributes
     ----------
     controllers : mapping of str to ControllerMetrics
-        Keyed by the compensation's value (``"asde"``, ``"acdn"``, ``"cdn"``, ``"nbcdc"``).
+        Keyed by the compensation's value (``"asde"``, ``"acdn"``, ``"cdn"``, ``"nbcdc"``); empty when
+        no follower was simulated (:func:`observer_metrics`).
     dfto_convergence_time : float or None
         Of ``max_i |x̂^i_01 − x_01|`` at the tracking threshold.
     dfto_final_error : tuple of float
@@ -129,17 +133,23 @@ class ConsensusMetrics:
     t_end: float
 
     @property
-    def lowest_itae(self) -> str:
-        """The controller with the smallest total ITAE over the followers."""
+    def lowest_itae(self) -> str | None:
+        """The controller with the smallest total ITAE over the followers (``None`` without controllers)."""
+        if not self.controllers:
+            return None
         return min(self.controllers, key=lambda name: sum(self.controllers[name].itae))
 
     def to_dict(self) -> dict:
-        """``metrics.json``'s layout: one key per controller, then the observers' numbers."""
+        """``metrics.json``'s layout: one key per controller, then the observers' numbers.
+
+        Without controllers the keys that need the followers (``ftdo_error``, ``lowest_itae``) are left out.
+        """
         out: dict[str, Any] = {name: m.to_dict() for name, m in self.controllers.items()}
         out["dfto_convergence_time"] = self.dfto_convergence_time
         out["dfto_final_error"] = [_json(v) for v in self.dfto_final_error]
-        out["ftdo_error"] = out[next(iter(self.controllers))]["ftdo_error"]
-        out["lowest_itae"] = self.lowest_itae
+        if self.controllers:
+            out["ftdo_error"] = out[next(iter(self.controllers))]["ftdo_error"]
+            out["lowest_itae"] = self.lowest_itae
         out["threshold"] = self.threshold
         out["t_end"] = self.t_end
         return out
@@ -171,16 +181,39 @@ def consensus_metrics(run: ConsensusRun, *, threshold: float = TRACKING_THRESHOL
             ftdo_error=tuple(float(v) for v in ftdo[late].max(axis=(0, 1))),
             ftdo_convergence_time=tuple(convergence_time(t, ftdo[..., j], FTDO_RELATIVE_THRESHOLD * amplitude[j])
                                         for j in range(3)))
-    estimate = np.abs(run.observer.estimation_error)  # (K, N, 3)
-    return ConsensusMetrics(controllers, convergence_time(t, estimate[..., 0], threshold),
-                            tuple(float(v) for v in estimate[-1].max(axis=0)), threshold, float(t[-1]))
+    return ConsensusMetrics(controllers, *_dfto(t, run.observer.estimation_error, threshold), threshold, float(t[-1]))
+
+
+def observer_metrics(observer: ObserverRun, *, t: np.ndarray | None = None,
+                     threshold: float = TRACKING_THRESHOLD) -> ConsensusMetrics:
+    """The DFTO's numbers of a run of the leader and the DFTO alone: :class:`ConsensusMetrics` without
+    controllers.
+
+    ``t`` (default ``observer.t``) are the times to assign to the records: :func:`consensus_metrics`
+    uses the followers' record grid, whose times can differ from the observer's in the last bit
+    (``k·dt`` against ``m·dt_observer``); pass those to get its numbers exactly.
+    """
+    if not isinstance(observer, ObserverRun):
+        raise SpecError("observer", f"expected an ObserverRun, got {type(observer).__name__}")
+    threshold = finite_number(threshold, "threshold", low=0.0)
+    t = observer.t if t is None else np.asarray(t, dtype=float)
+    if t.shape != observer.t.shape:
+        raise SpecError("t", f"expected one time per record, shape {observer.t.shape}, got {t.shape}")
+    return ConsensusMetrics({}, *_dfto(t, observer.estimation_error, threshold), threshold, float(t[-1]))
+
+
+def _dfto(t: np.ndarray, estimation_error: np.ndarray, threshold: float) -> tuple[float | None, tuple[float, ...]]:
+    # The DFTO's convergence time (leader-output estimate) and final error per channel.
+    estimate = np.abs(estimation_error)  # (K, N, 3)
+    return convergence_time(t, estimate[..., 0], threshold), tuple(float(v) for v in estimate[-1].max(axis=0))
 
 
 def paper_comparison(metrics: ConsensusMetrics, *, bound_T_o: float | None = None) -> list[dict]:
     """Rows ``{quantity, ours, paper, holds}`` of the paper's §4 claims against ``metrics``.
 
     ``bound_T_o`` (Theorem 1's ``T_o``) adds the row of the measured DFTO time against its bound,
-    with ``ratio = measured / bound``.
+    with ``ratio = measured / bound``. Without controllers (:func:`observer_metrics`) only the DFTO's
+    rows are given.
     """
     times = [m.tracking_convergence_time for m in metrics.controllers.values()]
     asde = metrics.controllers.get("asde")
@@ -188,11 +221,13 @@ def paper_comparison(metrics: ConsensusMetrics, *, bound_T_o: float | None = Non
     rows = [
         {"quantity": "DFTO convergence time [s]", "ours": dfto, "paper": PAPER_CLAIMS["dfto_convergence_time"],
          "holds": dfto is not None and dfto <= PAPER_CLAIMS["dfto_convergence_time"]},
-        {"quantity": "ASDE tracking convergence time [s]", "ours": asde.tracking_convergence_time if asde else None,
-         "paper": PAPER_CLAIMS["tracking_convergence_time"],
-         "holds": bool(asde and asde.tracking_convergence_time is not None
-                       and asde.tracking_convergence_time <= PAPER_CLAIMS["tracking_convergence_time"])},
     ]
+    if metrics.controllers:  # the tracking claim needs the followers
+        rows.append({"quantity": "ASDE tracking convergence time [s]",
+                     "ours": asde.tracking_convergence_time if asde else None,
+                     "paper": PAPER_CLAIMS["tracking_convergence_time"],
+                     "holds": bool(asde and asde.tracking_convergence_time is not None
+                                   and asde.tracking_convergence_time <= PAPER_CLAIMS["tracking_convergence_time"])})
     if len(metrics.controllers) > 1:  # comparisons between controllers (of those that ran)
         rows += [
             {"quantity": "all controllers converge", "ours": all(v is not None for v in times), "paper": True,

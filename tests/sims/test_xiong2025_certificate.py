@@ -77,7 +77,8 @@ def test_one_controller_gives_the_same_dfto_and_that_controllers_numbers(certifi
         row["quantity"] for row in full["paper_comparison"]]
 
 
-@pytest.mark.parametrize("controllers", [[], ["asde", "asde"], ["pid"]])
+# no controller at all is valid since the DFTO-alone run (tests/sims/test_xiong2025_batch.py)
+@pytest.mark.parametrize("controllers", [["asde", "asde"], ["pid"], 3])
 def test_bad_controllers_are_named(certificate, controllers):
     with pytest.raises(SpecError, match="controllers"):
         simulate_certificate(certificate, t_end=0.1, controllers=controllers)
