@@ -17,7 +17,9 @@ measured convergence time against Lemma 1's (unproved) ``t_max``. Figures after 
 
 from __future__ import annotations
 
+import json
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -25,11 +27,13 @@ from typing import Any, Callable
 from sims.record import stderr_progress, write_run
 from sims.wu2025_loop import AttitudeRun, simulate_attitude
 from sims.wu2025_metrics import PAPER_TABLE1, PAPER_TABLE2, attitude_metrics
+from stability._checks import prefixed
 from stability.errors import SpecError
 from stability.wu2025_parameters import wu2025_settling_bound
 from stability.wu2025_problem import AttitudeProblem
 
-__all__ = ["AttitudeResult", "DEFAULT_T_END", "DEFAULT_DT", "simulate_certificate", "simulate_problem", "summary"]
+__all__ = ["AttitudeResult", "DEFAULT_T_END", "DEFAULT_DT", "simulate_certificate", "simulate_certificates",
+           "simulate_problem", "summary"]
 
 DESIGN_NAME = "attitude-selftriggered"
 #: The paper's horizon [s] (its time-triggered count is 20 001 at 1 ms).
@@ -56,15 +60,25 @@ def simulate_problem(problem: AttitudeProblem, *, t_end: float = DEFAULT_T_END, 
     run = simulate_attitude(problem, t_end=t_end, dt=dt, record_every=_RECORD_EVERY, progress=progress)
     if not baseline:
         return run
+    say("baseline: FAETC")
+    return _with_baseline(run, _baseline(problem, t_end=t_end, dt=dt, progress=progress))
+
+
+def _baseline(problem: AttitudeProblem, *, t_end: float, dt: float,
+              progress: Callable[[str], None] | None = None) -> AttitudeRun:
+    """The baseline FAETC's run (scheme ``faetc``)."""
     from sims.wu2025_faetc import FaetcLaw
 
     law = FaetcLaw(problem)
-    say("baseline: FAETC")
-    other = simulate_attitude(problem, rules={"faetc": law.rule}, law=law, t_end=t_end, dt=dt,
-                              record_every=_RECORD_EVERY, progress=progress)
-    return AttitudeRun(t=run.t, dt=dt, schemes={**run.schemes, **other.schemes},
+    return simulate_attitude(problem, rules={"faetc": law.rule}, law=law, t_end=t_end, dt=dt,
+                             record_every=_RECORD_EVERY, progress=progress)
+
+
+def _with_baseline(run: AttitudeRun, other: AttitudeRun) -> AttitudeRun:
+    """The proposed law's run and the baseline's merged into one."""
+    return AttitudeRun(t=run.t, dt=run.dt, schemes={**run.schemes, **other.schemes},
                        diverged=run.diverged or other.diverged, diverged_at=run.diverged_at or other.diverged_at,
-                       wall_time=run.wall_time + other.wall_time, problem=problem, trajectory=run.trajectory)
+                       wall_time=run.wall_time + other.wall_time, problem=run.problem, trajectory=run.trajectory)
 
 
 def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None = None, t_end: float | None = None,
@@ -91,24 +105,118 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     """
     from sims.wu2025_plots import plot_all
 
-    if not isinstance(baseline, bool):
-        raise SpecError("baseline", f"expected true or false, got {baseline!r}")
-
-    if certificate.design != DESIGN_NAME:
-        raise SpecError("certificate.design", f"expected {DESIGN_NAME!r}, got {certificate.design!r}")
-    problem = AttitudeProblem.from_dict(certificate.problem)
-    table = certificate.problem.get("simulation", {})
-    horizon = float(t_end if t_end is not None else table.get("t_end", DEFAULT_T_END))
-    dt = float(table.get("dt", DEFAULT_DT))
+    _check_baseline(baseline)
+    problem, horizon, dt = _read(certificate, t_end)
     run = simulate_problem(problem, t_end=horizon, dt=dt, baseline=baseline, progress=stderr_progress(progress))
-    metrics = attitude_metrics(run)
-    metrics["design"] = DESIGN_NAME
-    metrics["settling"] = _settling_comparison(problem, metrics, certificate.checks)
+    metrics = _metrics(run, certificate)
     paths: tuple[Path, ...] = ()
     if out_dir is not None:
         paths = write_run(out_dir, trajectory=run.trajectory, metrics=metrics, certificate_digest=certificate.digest)
         paths += plot_all(run, Path(out_dir), metrics=metrics)
     return AttitudeResult(run, metrics, paths)
+
+
+def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = None,
+                          baseline: bool = True) -> list[dict]:
+    """The metrics of :func:`simulate_certificate` for many certificates, their draws integrated together.
+
+    Certificates that differ only in their initial state (``[initial]``; the problem's other
+    tables and the horizon equal) form a group, whose proposed-law runs (``stm``, ``etm``,
+    ``ttm``) are one integration with a leading draw axis (:mod:`sims._wu2025_batch`): the same
+    arithmetic per draw, so the same executions and the same metrics, bit for bit, as each
+    certificate alone. The baseline FAETC (``baseline``) is run draw by draw (its barrier is sized
+    from each draw's initial error; the Monte Carlo campaign leaves it out). A draw that diverges
+    does not stop the others; it is rerun alone by :func:`simulate_certificate`, whose report it
+    gets. Memory: the metrics' records on the single run's grid, about 3 MB a draw at 20 s.
+
+    Parameters
+    ----------
+    certificates : sequence of lmi_design.certificate.Certificate
+    t_end : float, optional
+        Horizon for every certificate; default each one's ``[simulation] t_end``, else :data:`DEFAULT_T_END`.
+    baseline : bool
+        Also run the baseline FAETC (default).
+
+    Returns
+    -------
+    list of dict
+        Per certificate, in order, ``simulate_certificate(c, t_end=t_end, baseline=baseline).metrics``;
+        only ``wall_time_s`` differs: the group's wall time over its draws (plus the draw's own FAETC run).
+
+    Raises
+    ------
+    SpecError
+        As :func:`simulate_certificate`, the field prefixed with ``certificates[i]``.
+
+    Examples
+    --------
+    >>> from lmi_design.designs import attitude_selftriggered as at
+    >>> base = at.design(at.AttitudeSelftriggeredSpec.from_dict({"simulation": {"t_end": 0.02}}))
+    >>> other = base.replace(problem={**base.problem, "initial": {**base.problem["initial"],
+    ...                                                           "rates": [[0.1, 0.0, -0.1]] * 4}})
+    >>> rows = simulate_certificates([base, other], baseline=False)
+    >>> [row["schemes"]["ttm"]["updates_total"] for row in rows]
+    [252, 252]
+    """
+    from sims._wu2025_batch import simulate_draws
+
+    _check_baseline(baseline)
+    if isinstance(certificates, (str, bytes)) or not isinstance(certificates, Sequence):
+        raise SpecError("certificates", f"expected a sequence of certificates, got {type(certificates).__name__}")
+    read, groups = [], {}
+    for i, certificate in enumerate(certificates):
+        name = f"certificates[{i}]"
+        try:
+            problem, horizon, dt = _read(certificate, t_end, name=name)
+        except SpecError as error:
+            raise (error if error.field.startswith(name) else prefixed(error, name)) from None
+        read.append((problem, horizon, dt))
+        common = {key: value for key, value in certificate.problem.items() if key != "initial"}
+        key = (json.dumps(common, sort_keys=True, default=repr), horizon, dt)
+        groups.setdefault(key, []).append(i)
+    out: list[dict | None] = [None] * len(read)
+    for members in groups.values():
+        _, horizon, dt = read[members[0]]
+        for start in range(0, len(members), _MAX_DRAWS):
+            chunk = members[start:start + _MAX_DRAWS]
+            for i, draw in zip(chunk, simulate_draws([read[i][0] for i in chunk], t_end=horizon, dt=dt,
+                                                     record_every=_RECORD_EVERY)):
+                if draw is None:   # diverged: its own run says how and when
+                    out[i] = simulate_certificate(certificates[i], t_end=t_end, baseline=baseline).metrics
+                    continue
+                run, executions = draw
+                if baseline:
+                    run = _with_baseline(run, _baseline(read[i][0], t_end=horizon, dt=dt))
+                out[i] = _metrics(run, certificates[i], executions)
+    return out  # type: ignore[return-value]
+
+
+#: Draws integrated together at most (the records take about 3 MB a draw at 20 s).
+_MAX_DRAWS = 200
+
+
+def _check_baseline(baseline: Any) -> None:
+    if not isinstance(baseline, bool):
+        raise SpecError("baseline", f"expected true or false, got {baseline!r}")
+
+
+def _read(certificate: Any, t_end: float | None, *, name: str = "certificate") -> tuple[AttitudeProblem, float, float]:
+    """A certificate's problem, horizon and step (``name``: the certificate's field in an error)."""
+    design = getattr(certificate, "design", None)
+    if design != DESIGN_NAME:
+        raise SpecError(f"{name}.design", f"expected {DESIGN_NAME!r}, got {design!r}")
+    problem = AttitudeProblem.from_dict(certificate.problem)
+    table = certificate.problem.get("simulation", {})
+    horizon = float(t_end if t_end is not None else table.get("t_end", DEFAULT_T_END))
+    return problem, horizon, float(table.get("dt", DEFAULT_DT))
+
+
+def _metrics(run: AttitudeRun, certificate: Any, executions: dict | None = None) -> dict[str, Any]:
+    """``metrics.json`` of a run: :func:`sims.wu2025_metrics.attitude_metrics`, the design, the settling."""
+    metrics = attitude_metrics(run, executions)
+    metrics["design"] = DESIGN_NAME
+    metrics["settling"] = _settling_comparison(run.problem, metrics, certificate.checks)
+    return metrics
 
 
 def _settling_comparison(problem: AttitudeProblem, metrics: dict, checks: Any) -> dict[str, Any]:

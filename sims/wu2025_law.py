@@ -100,7 +100,7 @@ class ProposedLaw:
     ((4, 3), True)
     """
 
-    def __init__(self, problem: AttitudeProblem) -> None:
+    def __init__(self, problem: AttitudeProblem, *, iota: np.ndarray | None = None) -> None:
         self.problem = problem
         gains = problem.gains
         self.gains = gains
@@ -111,7 +111,9 @@ class ProposedLaw:
         self.degree = np.diag(self.lb).copy()      # k_i
         self.adjacency = np.array(problem.adjacency)
         self.pinning = np.array(problem.pinning)
-        self.iota = problem.iota()                 # (N, 2, 3)
+        # (N, 2, 3), or (*draws, N, 2, 3) for draws that differ in their initial state (ı is
+        # sized from it): the draws are then the first axes of every batch (sims._wu2025_batch)
+        self.iota = problem.iota() if iota is None else np.asarray(iota, dtype=float)
         low, up = gains.membership_heights
         narrow, wide = gains.membership_widths
         self.fuzzy = IT2FuzzySystem(centres=list(gains.membership_centres), lower_height=low, upper_height=up,
@@ -147,10 +149,14 @@ class ProposedLaw:
 
     # -- pieces -----------------------------------------------------------------------------------------------
     def shifting(self, t: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``ħ(t)`` and ``ħ̇(t)`` per state, (N, 2, 3) (wu2025 (10) with ``n = 2``); times (K,) give (K, N, 2, 3)."""
+        """``ħ(t)`` and ``ħ̇(t)`` per state, the shape of ``ı`` (N, 2, 3); times (K,) give (K, N, 2, 3).
+
+        (wu2025 (10) with ``n = 2``.) A per-draw ``ı`` (*draws, N, 2, 3) gives (*draws, …) after the times.
+        """
         T_star, power = self.gains.T_star, 4
         # past T*, remaining = 0 gives ħ = 1 and ħ̇ = 0 exactly
-        remaining = np.maximum((T_star - np.asarray(t, dtype=float)[..., None, None, None]) / T_star, 0.0)
+        times = np.asarray(t, dtype=float)
+        remaining = np.maximum((T_star - times.reshape(*times.shape, *(1,) * self.iota.ndim)) / T_star, 0.0)
         return 1.0 - (1.0 - self.iota) * remaining ** power, (1.0 - self.iota) * power * remaining ** (power - 1) / T_star
 
     def _time_block(self, times: np.ndarray, batch: tuple[int, ...]) -> tuple[np.ndarray, ...]:
@@ -177,8 +183,20 @@ class ProposedLaw:
         states = (self.n_followers, 2, 3)
         bounds = [spread(np.broadcast_to(v[:, None], (len(times), *states)), batch)
                   for v in (lower, upper, -lower, lower * upper)]
-        return (spread(hbar, batch), *bounds, spread(pin * Y0[:, None, :], batch),
+        return (self._spread_draws(hbar, batch), *bounds, spread(pin * Y0[:, None, :], batch),
                 spread(pin * Y0_rate[:, None, :], batch), np.exp(-g.varrho_rate * times))
+
+    def _spread_draws(self, hbar: np.ndarray, batch: tuple[int, ...]) -> np.ndarray:
+        """``ħ`` (K, *draws, N, 2, 3) to (K, *batch, N, 2, 3): the draws lead ``batch`` (:func:`spread` without them)."""
+        draws = self.iota.ndim - 3
+        if not draws:
+            return spread(hbar, batch)
+        if tuple(batch[:draws]) != hbar.shape[1:1 + draws]:
+            raise ValueError(f"a per-draw iota {self.iota.shape} needs states of leading shape (draws, ...), "
+                             f"got {tuple(batch)}")
+        k, tail, rest = hbar.shape[0], hbar.shape[1 + draws:], len(batch) - draws
+        shaped = hbar.reshape(k, *batch[:draws], *(1,) * rest, *tail)
+        return np.ascontiguousarray(np.broadcast_to(shaped, (k, *batch, *tail)))
 
     def prepare(self, times: np.ndarray, batch: tuple[int, ...] = ()) -> None:
         """Evaluate the time-only signals at ``times`` at once, for states of leading shape ``batch``.

@@ -149,43 +149,52 @@ def simulate_attitude(problem: AttitudeProblem, *, rules: Mapping[str, TriggerRu
 class _Loop:
     """One batch run's state: the held commands, the triggers, the per-step log; ``rhs`` and ``node`` for the engine.
 
-    The state is ``(rows, N, 3, 2 + controller_size)``. Per step the engine calls :meth:`node` once
+    The state is ``(rows, N, 3, 2 + controller_size)``, or ``(*draws, rows, N, 3, …)`` with leading
+    draw axes (``initial``: the draws' ``[L_1, L_2]``, (*draws, N, 3, 2); :mod:`sims._wu2025_batch`
+    steps them together; every operation is elementwise over them). Per step the engine calls :meth:`node` once
     and :meth:`rhs` four times; their cost is the number of numpy calls, so everything that is
     constant over a step is computed once at the node (the saturated held command) and the node's
     law signals are reused by the first stage, which evaluates at the same ``(t, x)``. The log keeps,
     at every step, which channels executed, ``ϵ*`` and (self-triggered rows) the interval (36);
-    :meth:`schemes` turns it into the per-channel records.
+    :meth:`schemes` turns it into the per-channel records (:meth:`log` and :meth:`record` are what a
+    batch of draws replaces, to keep summaries instead).
     """
 
     _BLOCK = 250  # steps whose stage times are evaluated at once (sims.wu2025_times)
 
     def __init__(self, problem: AttitudeProblem, rules: dict[str, TriggerRule], law: Any,
-                 options: SimulationOptions, progress: Callable[[str], None] | None) -> None:
+                 options: SimulationOptions, progress: Callable[[str], None] | None,
+                 initial: np.ndarray | None = None) -> None:
         self.names, self.rules, self.law, self.progress = tuple(rules), rules, law, progress
         self.dt, self.steps, self.t_end = options.dt, options.steps, options.t_end
         self.record_every = options.record_every
+        if initial is None:
+            initial = np.stack([np.array(problem.initial_angles), np.array(problem.initial_rates)], axis=-1)
+        draws = initial.shape[:-3]
         rows, n, width = len(self.names), problem.n_followers, 2 + law.controller_size
-        self.shape = (rows, n, 3, width)
+        self.shape = (*draws, rows, n, 3, width)
         self.x0 = np.zeros(self.shape)
-        self.x0[..., 0] = np.array(problem.initial_angles)
-        self.x0[..., 1] = np.array(problem.initial_rates)
+        self.x0[..., :2] = initial[..., None, :, :, :]   # the same start in every row
         self.plant = AttitudePlant(problem.model, problem.gains.saturation)
-        self.disturbance = TimeTable(lambda times: (self.plant.disturbance(times, (rows, n, 3)),))
+        channels = self.shape[:-1]
+        self.disturbance = TimeTable(lambda times: (self.plant.disturbance(times, channels),))
         self.prepare = getattr(law, "prepare", None)
         self.self_rows = [r for r, name in enumerate(self.names) if isinstance(rules[name], SelfTriggered)]
-        channels = (rows, n, 3)
         self.held = np.zeros(channels)
         self.saturated = self.plant.saturate(self.held)
         self.next_time = np.zeros(channels)
         self.previous: np.ndarray | None = None
         self.node_state: tuple[float, np.ndarray, Any] | None = None   # (t, x, signals) of the last node
         # the per-step log (step = index) and the records every record_every steps
-        self.fired = np.zeros((self.steps + 1, *channels), dtype=bool)
-        self.commands = np.full((self.steps + 1, *channels), np.nan)
-        self.intervals = np.full((self.steps + 1, len(self.self_rows), n, 3), np.nan)
+        logged = (self.steps + 1) * (not draws)   # a batch of draws keeps summaries instead (log)
+        self.fired = np.zeros((logged, *channels), dtype=bool)
+        self.commands = np.full((logged, *channels), np.nan)
+        self.intervals = np.full((self.steps + 1, len(self.self_rows), n, 3), np.nan) if not draws else None
         self.done = -1
         n_records = self.steps // self.record_every + 1 + (self.steps % self.record_every != 0)
-        self.record = {key: np.empty((n_records, *channels)) for key in ("beta1", "beta2", "command", "applied")}
+        self.n_records = n_records
+        self.record = {key: np.empty((n_records, *channels)) for key in ("beta1", "beta2", "command", "applied")} \
+            if not draws else {}
         self.count = 0
         self.report_every = max(1, self.steps // 10)
 
@@ -198,7 +207,7 @@ class _Loop:
         times = stage_times(step, min(step + self._BLOCK, self.steps), self.dt)
         self.disturbance.fill(times)
         if self.prepare is not None:
-            self.prepare(times, self.shape[:1])
+            self.prepare(times, self.shape[:-3])
 
     def rhs(self, t: float, x: np.ndarray, lookup: Any) -> np.ndarray:
         angles, rates, ctrl = self.unpack(x)
@@ -224,31 +233,45 @@ class _Loop:
         command = self.law.command(t, signals, ctrl)
         held = self.held
         fires = np.ones(held.shape, dtype=bool)
+        row = lambda r: (..., r, slice(None), slice(None))  # noqa: E731  (row r of every draw)
         if step > 0:
             for r, name in enumerate(self.names):
-                rule = self.rules[name]
+                rule, at = self.rules[name], row(r)
                 if isinstance(rule, SelfTriggered):
-                    fires[r] = t >= self.next_time[r] - 1e-9 * dt
+                    fires[at] = t >= self.next_time[at] - 1e-9 * dt
                 elif not isinstance(rule, TimeTriggered):
-                    fires[r] = rule.fires(command[r], held[r])
+                    fires[at] = rule.fires(command[at], held[at])
         for j, r in enumerate(self.self_rows):
-            if fires[r].any():
-                rate = np.zeros_like(command[r]) if self.previous is None else (command[r] - self.previous[r]) / dt
-                interval = self.rules[self.names[r]].interval(command[r], rate)
-                self.next_time[r] = np.where(fires[r], t + interval, self.next_time[r])
-                self.intervals[step, j] = interval
+            at = row(r)
+            if fires[at].any():
+                rate = np.zeros_like(command[at]) if self.previous is None else (command[at] - self.previous[at]) / dt
+                interval = self.rules[self.names[r]].interval(command[at], rate)
+                self.next_time[at] = np.where(fires[at], t + interval, self.next_time[at])
+                self.log_interval(step, j, fires[at], interval)
         self.previous = command
+        self.log(t, step, fires, command, held)   # before the update: the gap needs the command held until now
         np.copyto(held, command, where=fires)
         self.saturated = self.plant.saturate(held)
-        self.fired[step], self.commands[step], self.done = fires, command, step
+        self.done = step
         if step % self.record_every == 0 or step == self.steps:
-            k = self.count
-            record = self.record
-            record["beta1"][k], record["beta2"][k] = signals.beta1, signals.beta2
-            record["command"][k], record["applied"][k] = command, held
-            self.count = k + 1
+            self.record_node(self.count, x, signals, command, held)
+            self.count += 1
         if self.progress is not None and step > 0 and step % self.report_every == 0:
             self.progress(f"t = {t:.2f} s of {self.t_end:g} s ({100 * step // self.steps} %)")
+
+    def log(self, t: float, step: int, fires: np.ndarray, command: np.ndarray, held: np.ndarray) -> None:
+        """Keep the step's executions and ``ϵ*`` (``held``: the commands held until now, unused here)."""
+        self.fired[step], self.commands[step] = fires, command
+
+    def log_interval(self, step: int, j: int, fires: np.ndarray, interval: np.ndarray) -> None:
+        """Keep the intervals (36) computed at ``step`` in the ``j``-th self-triggered row."""
+        self.intervals[step, j] = interval
+
+    def record_node(self, k: int, x: np.ndarray, signals: Any, command: np.ndarray, applied: np.ndarray) -> None:
+        """Record ``k``: the node's signals and commands (the engine records the states)."""
+        record = self.record
+        record["beta1"][k], record["beta2"][k] = signals.beta1, signals.beta2
+        record["command"][k], record["applied"][k] = command, applied
 
     def schemes(self, trajectory: Trajectory) -> dict[str, SchemeRun]:
         """The per-scheme records from the log and the engine's trajectory."""

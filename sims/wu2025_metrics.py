@@ -25,6 +25,7 @@ Per scheme (:func:`scheme_metrics`):
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -35,7 +36,7 @@ from sims.wu2025_plant import leader_signals
 from stability.deferred_constraints import constraint_transform, inverse_constraint_transform
 from stability.wu2025_problem import AttitudeProblem
 
-__all__ = ["scheme_metrics", "attitude_metrics", "untf_consensus_offset", "PAPER_TABLE1", "PAPER_TABLE2", "ERROR_THRESHOLDS"]
+__all__ = ["scheme_metrics", "attitude_metrics", "ExecutionSummary", "summarise_executions", "untf_consensus_offset", "PAPER_TABLE1", "PAPER_TABLE2", "ERROR_THRESHOLDS"]
 
 #: Thresholds [rad] of the original-coordinate convergence times.
 ERROR_THRESHOLDS = (0.1, 0.05)
@@ -74,6 +75,46 @@ def untf_consensus_offset(problem: AttitudeProblem, t: float) -> np.ndarray:
     return settled - tau * y0
 
 
+@dataclass(frozen=True)
+class ExecutionSummary:
+    """What the metrics take from a scheme's executions: from the per-channel records
+    (:func:`summarise_executions`) or kept step by step (a batch of draws, :mod:`sims._wu2025_batch`).
+
+    Attributes
+    ----------
+    counts : ndarray (N, 3)
+        Executions per channel.
+    min_realised, min_computed : float or None
+        Shortest realised inter-execution time; shortest computed (36) interval (self-triggered).
+    below_dt_share : float or None
+        Share of the computed intervals shorter than the grid step (self-triggered).
+    largest_gap : float
+        Largest ``|ϵ* − ϵ|`` before an execution (0 without any).
+    beyond_share, beyond_share_after_T : float or None
+        Share of the executions (after the first, from 0 and from ``T``) whose gap exceeded (37)'s ``g + ḡ``.
+    """
+
+    counts: np.ndarray
+    min_realised: float | None
+    min_computed: float | None
+    below_dt_share: float | None
+    largest_gap: float
+    beyond_share: float | None
+    beyond_share_after_T: float | None
+
+
+def summarise_executions(scheme: SchemeRun, dt: float, gap_bound: float, T: float) -> ExecutionSummary:
+    """The :class:`ExecutionSummary` of a scheme's per-channel records."""
+    realised = [float(np.diff(e).min()) for row in scheme.executions for e in row if len(e) > 1]
+    computed = None if scheme.computed_intervals is None else \
+        min((float(v.min()) for row in scheme.computed_intervals for v in row if v.size), default=None)
+    return ExecutionSummary(
+        counts=scheme.counts, min_realised=min(realised) if realised else None, min_computed=computed,
+        below_dt_share=None if scheme.computed_intervals is None else _below(scheme, dt),
+        largest_gap=float(scheme.largest_gap.max()), beyond_share=_share(scheme, gap_bound, t_from=0.0),
+        beyond_share_after_T=_share(scheme, gap_bound, t_from=T))
+
+
 def _integral(t: np.ndarray, values: np.ndarray) -> float:
     return float(np.sum(0.5 * (values[1:] + values[:-1]) * np.diff(t)))
 
@@ -87,8 +128,10 @@ def _violation(run: AttitudeRun, scheme: SchemeRun) -> np.ndarray:
     return np.maximum(states - upper, lower - states)
 
 
-def scheme_metrics(run: AttitudeRun, name: str) -> dict[str, Any]:
+def scheme_metrics(run: AttitudeRun, name: str, executions: ExecutionSummary | None = None) -> dict[str, Any]:
     """The metrics of one scheme of ``run`` (module doc); JSON-ready.
+
+    ``executions`` replaces the summary of the scheme's execution records (:func:`summarise_executions`).
 
     Examples
     --------
@@ -112,18 +155,16 @@ def scheme_metrics(run: AttitudeRun, name: str) -> dict[str, Any]:
     violation = _violation(run, scheme)
     after = t >= problem.gains.T - 1e-12
     n_ttm = int(round(horizon / run.dt)) + 1
-    counts = scheme.counts
-    realised = [float(np.diff(e).min()) for row in scheme.executions for e in row if len(e) > 1]
-    computed = None if scheme.computed_intervals is None else \
-        min((float(v.min()) for row in scheme.computed_intervals for v in row if v.size), default=None)
     g = problem.gains
+    summary = summarise_executions(scheme, run.dt, g.g + g.g_bar, g.T) if executions is None else executions
+    counts = summary.counts
     out: dict[str, Any] = {
         "iae": [iae(t, abs_sum[:, i]) for i in range(problem.n_followers)],
         "itae": [itae(t, abs_sum[:, i]) for i in range(problem.n_followers)],
-        "rmse": [math.sqrt(_integral(t, square_sum[:, i]) / (3.0 * horizon)) for i in range(problem.n_followers)],
+        "rmse": [_rms(t, square_sum[:, i], horizon) for i in range(problem.n_followers)],
         "iae_bipartite": [iae(t, e_sum[:, i]) for i in range(problem.n_followers)],
         "itae_bipartite": [itae(t, e_sum[:, i]) for i in range(problem.n_followers)],
-        "rmse_bipartite": [math.sqrt(_integral(t, e_square[:, i]) / (3.0 * horizon)) for i in range(problem.n_followers)],
+        "rmse_bipartite": [_rms(t, e_square[:, i], horizon) for i in range(problem.n_followers)],
         "final_beta1": float(np.abs(scheme.beta1[-1]).max()),
         "final_bipartite_error": float(worst[-1]),
         "bipartite_error_final_per_follower": np.abs(error[-1]).max(axis=-1).tolist(),
@@ -132,15 +173,15 @@ def scheme_metrics(run: AttitudeRun, name: str) -> dict[str, Any]:
         "updates_total": int(counts.sum()),
         "dtr": (counts / n_ttm).tolist(),
         "time_triggered_count": n_ttm,
-        "min_inter_execution_time": min(realised) if realised else None,
-        "min_computed_interval": computed,
-        "computed_intervals_below_dt_share": None if scheme.computed_intervals is None else _below(scheme, run.dt),
+        "min_inter_execution_time": summary.min_realised,
+        "min_computed_interval": summary.min_computed,
+        "computed_intervals_below_dt_share": summary.below_dt_share,
         "max_constraint_violation_after_T": float(violation[after].max()) if after.any() else None,
         "max_constraint_violation_at_start": float(violation[0].max()),
-        "largest_gap_before_execution": float(scheme.largest_gap.max()),
+        "largest_gap_before_execution": summary.largest_gap,
         "gap_bound_37": g.g + g.g_bar,
-        "share_of_executions_beyond_gap_bound_37": _share(scheme, g.g + g.g_bar, t_from=0.0),
-        "share_of_executions_beyond_gap_bound_37_after_T": _share(scheme, g.g + g.g_bar, t_from=g.T),
+        "share_of_executions_beyond_gap_bound_37": summary.beyond_share,
+        "share_of_executions_beyond_gap_bound_37_after_T": summary.beyond_share_after_T,
         "saturated_share": float(np.mean(np.abs(scheme.applied) >= g.saturation)),
         "largest_command": float(np.abs(scheme.command).max()),
     }
@@ -149,6 +190,11 @@ def scheme_metrics(run: AttitudeRun, name: str) -> dict[str, Any]:
         beta_worst = np.abs(scheme.beta1).max(axis=(1, 2))
         out[f"beta1_convergence_time_{threshold:g}"] = _finite(settling_time(t, beta_worst, threshold=threshold))
     return out
+
+
+def _rms(t: np.ndarray, square_sum: np.ndarray, horizon: float) -> float | None:
+    # a run that diverged at its first node has one record: no time to average over
+    return math.sqrt(_integral(t, square_sum) / (3.0 * horizon)) if horizon > 0 else None
 
 
 def _below(scheme: SchemeRun, dt: float) -> float:
@@ -172,10 +218,14 @@ def _finite(value: float) -> float | None:
     return None if not math.isfinite(value) else float(value)
 
 
-def attitude_metrics(run: AttitudeRun) -> dict[str, Any]:
-    """Every scheme's metrics, the paper's tables and the run's facts; JSON-ready."""
+def attitude_metrics(run: AttitudeRun, executions: dict[str, ExecutionSummary] | None = None) -> dict[str, Any]:
+    """Every scheme's metrics, the paper's tables and the run's facts; JSON-ready.
+
+    ``executions``: per scheme, an :class:`ExecutionSummary` that replaces its records' (:func:`scheme_metrics`).
+    """
+    executions = executions or {}
     return {
-        "schemes": {name: scheme_metrics(run, name) for name in run.schemes},
+        "schemes": {name: scheme_metrics(run, name, executions.get(name)) for name in run.schemes},
         "paper": {"table1": PAPER_TABLE1, "table2": PAPER_TABLE2},
         "t_end": float(run.t[-1]), "dt": run.dt, "diverged": run.diverged, "diverged_at": run.diverged_at,
         "wall_time_s": run.wall_time,
