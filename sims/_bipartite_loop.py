@@ -14,7 +14,6 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Callable
 
 import numpy as np
-from scipy.linalg import lapack
 
 from sims.bipartite_laws import ConventionalGains
 
@@ -63,9 +62,9 @@ class Law:
             self.coefficients = np.array([k1, k2, k5 * 2 ** g.a, k3, k4, k6 * 2 ** (2 * g.b - 1)])
 
     def linear(self, maps: np.ndarray, y: np.ndarray) -> np.ndarray:
-        """The blocks ``(N, 4, n)`` from ``maps`` (of the active topology) and the stacked positions and
-        velocities ``y`` ``(2(N+M), n)``."""
-        return np.dot(maps, y).reshape(-1, 4, self.n)
+        """The blocks ``(B·N, 4, n)`` from ``maps`` (of the active topology) and the stacked positions and
+        velocities ``y`` ``(2(N+M), n)`` or ``(B, 2(N+M), n)`` of ``B`` runs (one product per run)."""
+        return np.matmul(maps, y).reshape(-1, 4, self.n)
 
     def inputs(self, z: np.ndarray) -> np.ndarray:
         """The network's inputs ``x_i = (p_i, v_i)`` ``(…, N, 2n)`` of states ``z`` ``(…, dim)``."""
@@ -113,7 +112,13 @@ class Law:
 
 
 class _Loop:
-    """The right-hand side, holding the active topology (updated at grid nodes by ``on_step``)."""
+    """The right-hand side, holding the active topology (updated at grid nodes by ``on_step``).
+
+    The kernel (:meth:`evaluate`, :meth:`derivative`, :meth:`inverse`, :meth:`solve`) works on states
+    ``(B, dim)`` with a leading axis of ``B`` runs that differ only in their states (the Monte Carlo draws of
+    :mod:`sims._bipartite_batch`); the engine's interface (``__call__``, :meth:`stiff`, :meth:`on_step`)
+    is the kernel at ``B = 1``, so that one run and a batch compute the same numbers.
+    """
 
     def __init__(self, scenario: BipartiteScenario) -> None:
         self.scenario = scenario
@@ -128,7 +133,6 @@ class _Loop:
         follower = np.arange(self.N)[None, :] * n + np.arange(n)[:, None]
         self._stiff_entries = np.concatenate([follower, size + follower], axis=1)
         self._node: tuple | None = None
-        self._stiff_cache: dict = {}
 
     def unpack(self, z: np.ndarray):
         """``(p, v, θ̂)`` views of the state ``z``."""
@@ -136,16 +140,21 @@ class _Loop:
         size = self.size
         return z[:size].reshape(agents, n), z[size:2 * size].reshape(agents, n), z[2 * size:].reshape(self.N, self.m, n)
 
+    def evaluate(self, Z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """The law's blocks ``(B·N, 4, n)``, weights ``(B·N, m, n)`` and gain ``(B·N,)`` (``None`` for the
+        comparison law) at states ``Z`` ``(B, dim)`` on the active topology, the runs' followers run by run."""
+        law, (agents, n), B = self.law, self.shape, Z.shape[0]
+        theta = Z[:, 2 * self.size:].reshape(B * self.N, self.m, n)
+        rows = law.linear(law.maps[self.index], Z[:, :2 * self.size].reshape(B, 2 * agents, n))
+        return rows, theta, None if law.conventional else law.gain(rows, theta)
+
     def _evaluate(self, z: np.ndarray):
-        # The law's blocks and gain at z on the active topology. The engine evaluates f at a node,
-        # then asks for J at the same node (the same array, never changed in place): the memo serves both.
+        # :meth:`evaluate` of one state. The engine evaluates f at a node, then asks for J at the same node
+        # (the same array, never changed in place): the memo serves both.
         node = self._node
         if node is not None and node[0] is z and node[1] == self.index:
             return node[2]
-        law, (agents, n) = self.law, self.shape
-        theta = z[2 * self.size:].reshape(self.N, self.m, n)
-        rows = law.linear(law.maps[self.index], z[:2 * self.size].reshape(2 * agents, n))
-        pieces = (rows, theta, None if law.conventional else law.gain(rows, theta))
+        pieces = self.evaluate(z[None])
         self._node = (z, self.index, pieces)
         return pieces
 
@@ -169,74 +178,86 @@ class _Loop:
         rows, _, gain = self._evaluate(z)
         return self.law.feedback_gain(rows, gain)
 
+    def derivative(self, t: float, Z: np.ndarray, pieces: tuple) -> np.ndarray:
+        """``Ż`` ``(B, dim)`` at ``(t, Z)``, ``pieces`` :meth:`evaluate`'s at ``Z``."""
+        rows, theta, gain = pieces
+        law, N, size, B = self.law, self.N, self.size, Z.shape[0]
+        inputs = law.inputs(Z)  # (B, N, 2n)
+        out = np.empty_like(Z)
+        out[:, :size] = Z[:, size:2 * size]
+        acceleration = out[:, size:2 * size].reshape((B,) + self.shape)
+        followers = acceleration[:, :N]
+        if law.conventional:
+            control = law.control(rows, None, None, theta)[0]
+            out[:, 2 * size:] = 0.0
+        else:
+            delta = self.scenario.rbf.activations(t, inputs.reshape(B * N, -1))
+            control = law.control(rows, gain, delta, theta)[0]
+            # one run's θ̂ block is contiguous and written in place; a batch's rows are not
+            rates = out[:, 2 * size:].reshape(theta.shape) if B == 1 else None
+            rates = law.theta_dot(rows, delta, theta, out=rates)
+            if B > 1:
+                out[:, 2 * size:] = rates.reshape(B, -1)
+        np.add(law.uncertainty(inputs), control.reshape(followers.shape), out=followers)
+        acceleration[:, N:] = self.scenario.leader_input(t)
+        return out
+
+    def inverse(self, h: float, pieces: tuple) -> np.ndarray:
+        """``(I − hJ)⁻¹`` of ROS2 per run, ``(B, 2N, 2N)`` under (22), ``(B, n, 2N, 2N)`` under the comparison
+        law, with ``J`` the followers' stiff block (:meth:`stiff`), from :meth:`evaluate`'s ``pieces``.
+
+        ``I − hJ = [[I, −hI], [hα CL, I + hβ CL]]`` is inverted through its Schur complement
+        ``M = I + h(β + hα) CL``: ``(I − hJ)⁻¹ = [[I − h²α K, h M⁻¹], [−hα K, M⁻¹]]``, ``K = M⁻¹ CL`` — an
+        ``N × N`` inverse instead of a ``2N × 2N`` one, about half the cost for a batch. One
+        ``numpy.linalg.inv`` inverts every run's ``M`` alone (LAPACK ``gesv``), so a run's inverse does not
+        depend on the others in its batch. ``M`` is never singular for finite gains (``CL`` is
+        gauge-similar to a non-singular M-matrix, times a positive diagonal); non-finite gains make
+        ``numpy.linalg.inv`` raise ``LinAlgError`` or return NaN.
+        """
+        N, B, g = self.N, pieces[0].shape[0] // self.N, self.law.gains
+        rows, _, gain = pieces
+        L = self.scenario.blocks(self.index)[0]
+        if gain is not None:  # (22): one matrix for every coordinate
+            feedback = gain.reshape(B, N)
+        else:  # one matrix per coordinate
+            feedback = self.law.feedback_gain(rows, None).reshape(B, N, -1).transpose(0, 2, 1)
+        CL = feedback[..., None] * L
+        identity = np.eye(N)
+        M_inv = np.linalg.inv(identity + (h * (g.beta + h * g.alpha)) * CL)
+        K = M_inv @ CL
+        out = np.empty(CL.shape[:-2] + (2 * N, 2 * N))
+        out[..., :N, :N] = identity - (h * h * g.alpha) * K
+        out[..., :N, N:] = h * M_inv
+        out[..., N:, :N] = (-h * g.alpha) * K
+        out[..., N:, N:] = M_inv
+        return out
+
+    def solve(self, inverse: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """``(I − hJ)⁻¹ b`` for states ``b`` ``(B, dim)`` with :meth:`inverse`'s matrices (a new array)."""
+        out = np.array(b, dtype=float)
+        entries = self._stiff_entries  # (n, 2N)
+        stacked = out[:, entries]  # (B, n, 2N)
+        if inverse.ndim == 3:
+            out[:, entries] = stacked @ inverse.transpose(0, 2, 1)
+        else:
+            out[:, entries] = (inverse @ stacked[..., None])[..., 0]
+        return out
+
     def stiff(self, t: float, z: np.ndarray, h: float) -> Callable[[np.ndarray], np.ndarray]:
         """ROS2's ``solve(b) = (I − hJ)⁻¹ b`` with ``J`` the followers' stiff block: per coordinate ``c``,
         ``[[0, I], [−α C_c L, −β C_c L]]`` on ``(p_c, v_c)`` with ``C_c = diag(feedback_gain[:, c])``
         (``u ≈ −C φ``, ``φ = αw + βs``), zero elsewhere — the high-gain feedback of the law.
 
-        ``I − hJ`` is inverted (LAPACK ``getrf``, ``getri``) once per step for ROS2's two solves, and
-        once for all coordinates under (22), whose gain is the same for every coordinate.
+        ``I − hJ`` is inverted (:meth:`inverse`) once per step for ROS2's two solves, and once for all
+        coordinates under (22), whose gain is the same for every coordinate.
         """
-        N = self.N
-        rows, _, gain = self._evaluate(z)
-        base, coupling = self._stiff_parts(h)
-        if gain is not None:  # (22): one matrix for every coordinate
-            W = base.copy()
-            W[N:] += gain[:, None] * coupling
-        else:
-            W = base + np.zeros((self.shape[1], 1, 1))  # one matrix per coordinate
-            W[:, N:] += self.law.feedback_gain(rows, None).T[:, :, None] * coupling
-        factors = [lapack.dgetrf(matrix) for matrix in W.reshape(-1, 2 * N, 2 * N)]
-        if any(info != 0 for _, _, info in factors):  # singular: numpy.linalg.solve reports it, as it always did
-            inverse = None
-        else:
-            # getri, not a several-column getrs: OpenBLAS threads the latter, at a large cost for 2N = 16
-            inverse = np.array([lapack.dgetri(lu, pivots)[0] for lu, pivots, _ in factors]).reshape(W.shape)
-        entries = self._stiff_entries  # (n, 2N)
-
-        def solve(b: np.ndarray) -> np.ndarray:
-            out = np.array(b, dtype=float)
-            stacked = out[entries]
-            if inverse is None:
-                out[entries] = np.linalg.solve(W, stacked[:, :, None])[:, :, 0]
-            elif inverse.ndim == 2:
-                out[entries] = np.dot(stacked, inverse.T)
-            else:
-                out[entries] = (inverse @ stacked[:, :, None])[:, :, 0]
-            return out
-
-        return solve
-
-    def _stiff_parts(self, h: float) -> tuple[np.ndarray, np.ndarray]:
-        # [[I, −hI], [0, I]] and h [αL  βL] of the active topology (the lower rows of I − hJ are
-        # [0 I] + h C [αL βL]); h is fixed in a run, so they are built once per topology.
-        key = (self.index, h)
-        if key not in self._stiff_cache:
-            N, g = self.N, self.law.gains
-            L = self.scenario.blocks(self.index)[0]
-            base = np.eye(2 * N)
-            base[:N, N:] = -h * np.eye(N)
-            self._stiff_cache[key] = (base, h * np.hstack([g.alpha * L, g.beta * L]))
-        return self._stiff_cache[key]
+        inverse = self.inverse(h, self._evaluate(z))
+        return lambda b: self.solve(inverse, b[None])[0]
 
     def __call__(self, t: float, z: np.ndarray, lookup) -> np.ndarray:
-        rows, theta, gain = self._evaluate(z)
-        law, N, size = self.law, self.N, self.size
-        inputs = law.inputs(z)
-        out = np.empty_like(z)
-        out[:size] = z[size:2 * size]
-        acceleration = out[size:2 * size].reshape(self.shape)
-        if law.conventional:
-            np.add(law.uncertainty(inputs), law.control(rows, None, None, theta)[0], out=acceleration[:N])
-            out[2 * size:] = 0.0
-        else:
-            delta = self.scenario.rbf.activations(t, inputs)
-            np.add(law.uncertainty(inputs), law.control(rows, gain, delta, theta)[0], out=acceleration[:N])
-            law.theta_dot(rows, delta, theta, out=out[2 * size:].reshape(theta.shape))
-        acceleration[N:] = self.scenario.leader_input(t)
-        return out
+        return self.derivative(t, z[None], self._evaluate(z))[0]
 
-    def on_step(self, t: float, z: np.ndarray) -> None:
+    def on_step(self, t: float, z: np.ndarray | None) -> None:
         """The engine's hook at a grid node: the topology of the interval starting there."""
         self.index = self.scenario.topology_index(t)
 

@@ -26,8 +26,10 @@ needs ``dt ≈ 5e-5``; ROS2 agrees with RK4 at ``2.5e-5`` to 0.4 % of ``max |p̃
 
 from __future__ import annotations
 
+import json
 import os
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
@@ -35,18 +37,22 @@ from typing import Any, Callable
 
 import numpy as np
 
+from sims._bipartite_batch import integrate
 from sims._bipartite_run import finite_or_none
 from sims.bipartite_lyapunov import fit_ideal_weights, lyapunov_v, lyapunov_v1, residual_entry_time
 from sims.bipartite_metrics import bipartite_metrics, interval_metrics, table5_comparison
 from sims.bipartite_laws import BipartiteGains, ConventionalGains, kang2025_leader_input, kang2025_rbf
-from sims.bipartite_switching import BipartiteRun, BipartiteScenario, simulate_bipartite
+from sims.bipartite_switching import (BipartiteRun, BipartiteScenario, _check_step, _initial_state, _run,
+                                     simulate_bipartite)
+from sims.engine import SimulationOptions
 from sims.hull import hull_distances
 from sims.kang2025_cases import KANG2025_AMPLITUDE, KANG2025_FREQUENCY, KANG2025_P0, KANG2025_V0
 from sims.record import write_run
 from stability.errors import SpecError
 from stability.switching_topologies import KANG2025_TOPOLOGIES, load_topologies
 
-__all__ = ["BipartiteResult", "DEFAULT_DT", "scenario_from_certificate", "simulate_certificate", "target_hull_distance"]
+__all__ = ["BipartiteResult", "DEFAULT_DT", "scenario_from_certificate", "simulate_certificate", "simulate_certificates",
+           "target_hull_distance"]
 
 DESIGN_NAME = "bipartite-switching"
 #: Default ROS2 step (module doc: the law is stiff; RK4 at 0.01 diverges).
@@ -169,6 +175,40 @@ def _printer(label: str) -> Callable[[float], None]:
     return report
 
 
+def _grid(certificate: Any, scenario: BipartiteScenario, t_end: float | None, dt: float | None
+          ) -> tuple[float, float, int]:
+    # (horizon, step, record_every): the options, else the certificate's [simulation], else the defaults
+    table = certificate.problem.get("simulation", {})
+    horizon = float(t_end if t_end is not None else table.get("t_end", 3 * scenario.dwell_time))
+    dt = float(dt if dt is not None else table.get("dt", DEFAULT_DT))
+    return horizon, dt, max(1, int(round(_RECORD_STEP / dt)))
+
+
+def _bounds(certificate: Any) -> dict:
+    bounds = dict(certificate.bounds)
+    parameters = certificate.problem["parameters"]
+    bounds.update(theta_max=parameters.get("theta_max"), epsilon_max=parameters.get("epsilon_max"))
+    return bounds
+
+
+def _proposed_metrics(run: BipartiteRun, scenario: BipartiteScenario, setup: dict, bounds: dict,
+                      grid: tuple[float, float, int]) -> dict[str, Any]:
+    """The metrics of the certified run (``metrics.json`` without the comparison runs); ``grid`` is :func:`_grid`'s."""
+    horizon, dt, every = grid
+    return {
+        "design": DESIGN_NAME, "t_end": horizon, "dt": dt, "record_step": dt * every,
+        "method": run.trajectory.metadata["method"],
+        "diverged": run.trajectory.diverged, "diverged_at": run.trajectory.diverged_at,
+        "setup": {"source": setup["source"], "p0": np.asarray(setup["p0"]).tolist(),
+                  "v0": np.asarray(setup["v0"]).tolist(), "amplitude": np.asarray(setup["amplitude"]).tolist(),
+                  "frequency": np.asarray(setup["frequency"]).tolist(),
+                  "regularisation": scenario.gains.regularisation},
+        "proposed": bipartite_metrics(run, scenario, bounds=bounds, threshold=_THRESHOLD),
+        "target_hull": _hull_summary(run, scenario),
+        "table5": table5_comparison(interval_metrics(run, scenario.dwell_time, threshold=_THRESHOLD), "proposed"),
+    }
+
+
 def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None = None, t_end: float | None = None,
                          dt: float | None = None, comparisons: bool = True, progress: bool = False
                          ) -> BipartiteResult:
@@ -194,33 +234,18 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     -------
     BipartiteResult
     """
-    from sims.bipartite_plots import plot_bipartite_figures, plot_error_comparison, plot_lyapunov_residual
+    from sims.bipartite_plots import plot_bipartite_figures
 
     scenario, setup = scenario_from_certificate(certificate)
-    table = certificate.problem.get("simulation", {})
-    horizon = float(t_end if t_end is not None else table.get("t_end", 3 * scenario.dwell_time))
-    dt = float(dt if dt is not None else table.get("dt", DEFAULT_DT))
-    every = max(1, int(round(_RECORD_STEP / dt)))
-    bounds = dict(certificate.bounds)
-    parameters = certificate.problem["parameters"]
-    bounds.update(theta_max=parameters.get("theta_max"), epsilon_max=parameters.get("epsilon_max"))
+    horizon, dt, every = grid = _grid(certificate, scenario, t_end, dt)
+    bounds = _bounds(certificate)
 
     def simulate(s: BipartiteScenario, label: str) -> BipartiteRun:
         return simulate_bipartite(s, dt=dt, t_end=horizon, record_every=every,
                                   progress=_printer(label) if progress else None)
 
     run = simulate(scenario, "certified gains, switching")
-    metrics: dict[str, Any] = {
-        "design": DESIGN_NAME, "t_end": horizon, "dt": dt, "record_step": dt * every, "method": run.trajectory.metadata["method"],
-        "diverged": run.trajectory.diverged, "diverged_at": run.trajectory.diverged_at,
-        "setup": {"source": setup["source"], "p0": np.asarray(setup["p0"]).tolist(),
-                  "v0": np.asarray(setup["v0"]).tolist(), "amplitude": np.asarray(setup["amplitude"]).tolist(),
-                  "frequency": np.asarray(setup["frequency"]).tolist(),
-                  "regularisation": scenario.gains.regularisation},
-        "proposed": bipartite_metrics(run, scenario, bounds=bounds, threshold=_THRESHOLD),
-        "target_hull": _hull_summary(run, scenario),
-        "table5": table5_comparison(interval_metrics(run, scenario.dwell_time, threshold=_THRESHOLD), "proposed"),
-    }
+    metrics = _proposed_metrics(run, scenario, setup, bounds, grid)
     runs = {"proposed, switching": run}
     others: dict[str, BipartiteRun] = {}
     if comparisons:
@@ -237,22 +262,104 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
                             "target_hull": _hull_summary(other, s)}
         metrics["table5_conventional"] = table5_comparison(
             interval_metrics(others["conventional"], conventional.dwell_time, threshold=_THRESHOLD), "ref31")
-    signs = scenario.blocks(0)[2]
+    paths: tuple[Path, ...] = ()
+    if out_dir is not None:
+        paths = write_run(out_dir, trajectory=run.trajectory, metrics=metrics,
+                          certificate_digest=certificate.digest, figures=_figures(run, scenario, runs, bounds))
+        paths += tuple(plot_bipartite_figures(run, Path(out_dir), faction_signs=scenario.blocks(0)[2],
+                                              dwell_time=scenario.dwell_time))
+    return BipartiteResult(run, scenario, others, metrics, paths)
+
+
+def _figures(run: BipartiteRun, scenario: BipartiteScenario, runs: dict[str, BipartiteRun], bounds: dict
+             ) -> dict[str, Callable[[Path], object]]:
+    from sims.bipartite_plots import plot_error_comparison, plot_lyapunov_residual
+
     lyapunov = {"V1 (errors)": lyapunov_v1(run, scenario),
                 "V (θ* fitted)": lyapunov_v(run, scenario, fit_ideal_weights(run, scenario))}
     levels = {f"V_residual{suffix}": bounds[key] for key, suffix in (("V_residual", ""),
                                                                     ("V_residual_before_switch", " before switch"))
               if bounds.get(key) is not None}
-    figures: dict[str, Callable[[Path], object]] = {
+    return {
         "error_comparison.png": lambda path: plot_error_comparison(runs, path, threshold=_THRESHOLD,
                                                                    dwell_time=scenario.dwell_time),
         "lyapunov.png": lambda path: plot_lyapunov_residual(run.t, lyapunov, path, levels=levels,
                                                             Tf_max=bounds.get("Tf_max"),
                                                             dwell_time=scenario.dwell_time),
     }
-    paths: tuple[Path, ...] = ()
-    if out_dir is not None:
-        paths = write_run(out_dir, trajectory=run.trajectory, metrics=metrics,
-                          certificate_digest=certificate.digest, figures=figures)
-        paths += tuple(plot_bipartite_figures(run, Path(out_dir), faction_signs=signs, dwell_time=scenario.dwell_time))
-    return BipartiteResult(run, scenario, others, metrics, paths)
+
+
+def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = None, dt: float | None = None,
+                          comparisons: bool = True) -> list[dict[str, Any]]:
+    """:func:`simulate_certificate`'s metrics for many certificates, their runs integrated together.
+
+    With ``comparisons=False`` the certificates are grouped by everything but their initial states
+    (``[simulation] p0``, ``v0``): the problem without them, the horizon and the step. Each group's
+    certified runs are one ROS2 integration with a leading axis of draws (:mod:`sims._bipartite_batch`:
+    the engine's step on the kernel of one run, every stage evaluated for all draws in one set of numpy
+    calls), recorded on the grid of one run (about 3.7 MB a draw for 18 s at ``dt = 5e-4``); each draw's
+    metrics are then computed from its own record by the functions one run uses. Each draw gets the
+    numbers of its own run bit for bit (the kernel computes every draw's rows and inverses apart from the
+    others'). A draw that diverges stops alone, and its metrics say so (``diverged``, ``diverged_at``) as
+    its own run's would. With ``comparisons=True`` (the comparison law and the fixed topology, not
+    batched) this is a loop over :func:`simulate_certificate`.
+
+    Parameters
+    ----------
+    certificates : sequence of lmi_design.certificate.Certificate
+        ``bipartite-switching`` certificates.
+    t_end, dt, comparisons
+        As :func:`simulate_certificate`, for every certificate.
+
+    Returns
+    -------
+    list of dict
+        In order, ``simulate_certificate(c, t_end=t_end, dt=dt, comparisons=comparisons).metrics`` for each.
+
+    Raises
+    ------
+    SpecError
+        Not a sequence (field ``certificates``), or what :func:`simulate_certificate` raises for a
+        certificate (before anything is integrated; a note names the certificate's index).
+
+    Examples
+    --------
+    >>> import tomllib
+    >>> from lmi_design.designs import bipartite_switching as bs
+    >>> from lmi_design.registry import example_text
+    >>> c = bs.design(bs.BipartiteSwitchingSpec.from_dict(tomllib.loads(example_text("bipartite-switching"))))
+    >>> moved = c.replace(problem={**c.problem, "simulation": {"p0": (np.array(KANG2025_P0) + 0.5).tolist()}})
+    >>> both = simulate_certificates([c, moved], t_end=0.05, comparisons=False)
+    >>> both[0] == simulate_certificate(c, t_end=0.05, comparisons=False).metrics, both[1]["setup"]["p0"][0]
+    (True, [3.5, 4.5])
+    """
+    if isinstance(certificates, (str, bytes)) or not isinstance(certificates, Sequence):
+        raise SpecError("certificates", f"expected a sequence of certificates, got {type(certificates).__name__}")
+    if comparisons:
+        return [simulate_certificate(c, t_end=t_end, dt=dt, comparisons=True).metrics for c in certificates]
+    draws, groups = [], {}
+    for k, certificate in enumerate(certificates):
+        try:
+            scenario, setup = scenario_from_certificate(certificate)
+            grid = _grid(certificate, scenario, t_end, dt)
+            _check_step(scenario, grid[1])
+            options = SimulationOptions(dt=grid[1], t_end=grid[0], record_every=grid[2], method="ros2")
+        except SpecError as exc:
+            exc.add_note(f"in certificates[{k}]")
+            raise
+        draws.append((scenario, setup, _bounds(certificate), grid))
+        groups.setdefault(_group_key(certificate, scenario, grid), (options, []))[1].append(k)
+    metrics: list[dict[str, Any]] = [{}] * len(draws)
+    for options, members in groups.values():
+        initial = np.stack([_initial_state(draws[k][0]) for k in members])
+        for k, trajectory in zip(members, integrate(draws[members[0]][0], initial, options)):
+            scenario, setup, bounds, grid = draws[k]
+            metrics[k] = _proposed_metrics(_run(scenario, trajectory), scenario, setup, bounds, grid)
+    return metrics
+
+
+def _group_key(certificate: Any, scenario: BipartiteScenario, grid: tuple[float, float, int]) -> str:
+    # everything a run depends on but its initial state (the state's shape included)
+    problem = dict(certificate.problem)
+    problem["simulation"] = {k: v for k, v in problem.get("simulation", {}).items() if k not in ("p0", "v0")}
+    return json.dumps([problem, scenario.p0.shape, grid], sort_keys=True, default=str)

@@ -219,12 +219,7 @@ def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 5e-4, t_end: 
     >>> bool(np.abs(run.p_error[-1]).max() < 1e-2), run.topology.tolist()[:3]
     (True, [0, 0, 0])
     """
-    if not isinstance(scenario, BipartiteScenario):
-        raise SpecError("scenario", f"expected a BipartiteScenario, got {type(scenario).__name__}")
-    ratio = scenario.dwell_time / dt
-    if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio):
-        raise SpecError("dt", f"expected dt dividing the dwell time {scenario.dwell_time} (switching on the grid), "
-                              f"got T_c/dt = {ratio:.6g}")
+    _check_step(scenario, dt)
     if record_every is None:
         record_every = max(1, int(round(0.01 / dt)))
     loop = _Loop(scenario)
@@ -237,14 +232,38 @@ def simulate_bipartite(scenario: BipartiteScenario, *, dt: float = 5e-4, t_end: 
             progress(min(t / t_end, 1.0))
 
     on_step = loop.on_step if progress is None else reporting
-    N, n, m = scenario.n_followers, scenario.n, scenario.rbf.neurons
-    z0 = np.concatenate([scenario.p0.ravel(), scenario.v0.ravel(), np.zeros(N * m * n)])
     options = SimulationOptions(dt=dt, t_end=t_end, record_every=record_every, method=method)
-    trajectory = simulate(loop, z0, options=options, on_step=on_step, stiff=loop.stiff,
-                          metadata={"scenario": "bipartite-switching", "dwell_time": scenario.dwell_time,
-                                    "topologies": len(scenario.topologies), "n_followers": N, "n": n})
+    trajectory = simulate(loop, _initial_state(scenario), options=options, on_step=on_step, stiff=loop.stiff,
+                          metadata=_metadata(scenario))
     if progress is not None:
         progress(1.0)
+    return _run(scenario, trajectory)
+
+
+# The pieces of simulate_bipartite that sims._bipartite_batch shares: a batch's draws are checked, started,
+# labelled and turned into runs exactly as one run is.
+
+def _check_step(scenario: BipartiteScenario, dt: float) -> None:
+    if not isinstance(scenario, BipartiteScenario):
+        raise SpecError("scenario", f"expected a BipartiteScenario, got {type(scenario).__name__}")
+    ratio = scenario.dwell_time / dt
+    if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio):
+        raise SpecError("dt", f"expected dt dividing the dwell time {scenario.dwell_time} (switching on the grid), "
+                              f"got T_c/dt = {ratio:.6g}")
+
+
+def _initial_state(scenario: BipartiteScenario) -> np.ndarray:
+    # (p, v, θ̂) with the weights starting at zero
+    N, n, m = scenario.n_followers, scenario.n, scenario.rbf.neurons
+    return np.concatenate([scenario.p0.ravel(), scenario.v0.ravel(), np.zeros(N * m * n)])
+
+
+def _metadata(scenario: BipartiteScenario) -> dict:
+    return {"scenario": "bipartite-switching", "dwell_time": scenario.dwell_time,
+            "topologies": len(scenario.topologies), "n_followers": scenario.n_followers, "n": scenario.n}
+
+
+def _run(scenario: BipartiteScenario, trajectory: Trajectory) -> BipartiteRun:
     arrays = derived_signals(scenario, trajectory.t, trajectory.x)
     for value in arrays.values():
         value.setflags(write=False)
