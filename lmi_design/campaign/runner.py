@@ -292,6 +292,8 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
                 in_flight[future.key] = chunk
                 pending.add(future)
 
+            if note is not None and size > 1:
+                note(f"{size} points a task on {threads} worker thread(s): the bar moves a task at a time …")
             submit(next_chunk(first))
             # a few tasks per worker thread in flight (two when each is a batch of many points)
             while len(in_flight) < (4 if size == 1 else 2) * threads and (chunk := next_chunk()):

@@ -157,8 +157,10 @@ def test_without_simulate_certificates_each_point_is_simulated_alone(once, monke
 def test_batched_campaign_gives_the_rows_of_the_unbatched_one_and_resumes_with_another_batch(tmp_path):
     spec = CampaignSpec.from_dict(DELAY_GRID)
     run_campaign(spec, tmp_path / "one", workers=2)
-    run = run_campaign(spec, tmp_path / "three", workers=2, batch=3, limit=4)
+    notes: list[str] = []
+    run = run_campaign(spec, tmp_path / "three", workers=2, batch=3, limit=4, note=notes.append)
     assert run.ran == 4
+    assert any("3 points a task" in line for line in notes)  # why the bar moves in steps of three
     # resume with another batch size: the same campaign (batch is not in its digest), nothing twice
     rest = run_campaign(spec, tmp_path / "three", workers=2, batch=2, resume=True)
     assert (rest.skipped, rest.ran) == (4, 3)
