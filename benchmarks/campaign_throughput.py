@@ -34,6 +34,7 @@ import time
 from pathlib import Path
 
 from lmi_design.campaign import CampaignSpec, run_campaign
+from lmi_design.campaign.runner import _client
 from lmi_design.campaign.store import ResultStore
 
 DESIGN = {"campaign": {"name": "bench-design", "design": "formation-uav-ugv", "run": "design"},
@@ -53,9 +54,13 @@ def _loopback(folder: Path) -> tuple[str, list[subprocess.Popen]]:
     while not scheduler_file.exists():
         time.sleep(0.1)
     address = json.loads(scheduler_file.read_text())["address"]
+    # the workers as docs/campaigns.md tells a user to start them: glibc's malloc defaults, as the
+    # local cluster's (lmi_design.campaign.runner._client)
+    environment = {key: value for key, value in os.environ.items() if key != "MALLOC_TRIM_THRESHOLD_"}
+    environment["DASK_DISTRIBUTED__NANNY__PRE_SPAWN_ENVIRON"] = "{'MALLOC_TRIM_THRESHOLD_': None}"
     for _ in range(2):
         processes.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads",
-                                           "1", "--no-dashboard"], start_new_session=True,
+                                           "1", "--no-dashboard"], start_new_session=True, env=environment,
                                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
     from distributed import Client
 
@@ -65,12 +70,10 @@ def _loopback(folder: Path) -> tuple[str, list[subprocess.Popen]]:
 
 
 def _startup(workers: int) -> float:
-    from distributed import Client, LocalCluster
-
     started = time.perf_counter()
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
-        with Client(cluster):
-            pass
+    client, cluster = _client(None, workers)  # the campaign's own local cluster
+    client.close()
+    cluster.close()
     return time.perf_counter() - started
 
 

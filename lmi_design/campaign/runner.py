@@ -170,6 +170,11 @@ def _reachable(scheduler: str) -> None:
         raise SpecError("--scheduler", f"cannot reach a Dask scheduler at {scheduler!r} ({exc})") from exc
 
 
+#: The Dask setting the local cluster unsets for its workers (:func:`_client`); a user's cluster
+#: can do the same (docs/campaigns.md).
+_MALLOC_KEY = "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_"
+
+
 def _client(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
     from distributed import Client, LocalCluster
 
@@ -178,9 +183,23 @@ def _client(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
             return Client(scheduler, timeout="20s"), None
         except (OSError, TimeoutError) as exc:
             raise SpecError("--scheduler", f"cannot reach a Dask scheduler at {scheduler!r} ({exc})") from exc
+    import dask
+
     n = workers if workers is not None else (os.cpu_count() or 1)
-    # the scheduler's HTTP server on a free port: two campaigns may run side by side
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
+    # the scheduler's HTTP server on a free port: two campaigns may run side by side. Dask's nanny
+    # starts workers with MALLOC_TRIM_THRESHOLD_ = 65536 (distributed.yaml), which turns off glibc's
+    # dynamic mmap threshold: every temporary above 128 KiB is then mapped and page-faulted afresh,
+    # and a batched Monte Carlo task (arrays of a hundred draws) took 3.2x the CPU. A task here holds
+    # no data between calls, so the workers get glibc's default (docs/campaigns.md, Execution).
+    # A nanny also leaves the variable in its own process's environment, which later workers
+    # inherit: kept out while this cluster's workers are spawned.
+    leaked = os.environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+    try:
+        with dask.config.set({_MALLOC_KEY: None}):
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
+    finally:
+        if leaked is not None:
+            os.environ["MALLOC_TRIM_THRESHOLD_"] = leaked
     return Client(cluster), cluster
 
 

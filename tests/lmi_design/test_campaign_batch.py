@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import types
 from pathlib import Path
 
@@ -165,3 +166,19 @@ def test_batched_campaign_gives_the_rows_of_the_unbatched_one_and_resumes_with_a
     rest = run_campaign(spec, tmp_path / "three", workers=2, batch=2, resume=True)
     assert (rest.skipped, rest.ran) == (4, 3)
     assert _rows(tmp_path / "three") == _rows(tmp_path / "one")
+
+
+def test_local_workers_run_with_glibcs_malloc_defaults(monkeypatch):
+    # Dask's nanny would set MALLOC_TRIM_THRESHOLD_ (3.2x the CPU of a batched task, docs/campaigns.md);
+    # a value another nanny leaked into this process is kept out of the workers and put back after
+    from lmi_design.campaign.runner import _client
+
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "65536")
+    client, cluster = _client(None, 1)
+    try:
+        seen = client.run(lambda: os.environ.get("MALLOC_TRIM_THRESHOLD_"))
+    finally:
+        client.close()
+        cluster.close()
+    assert list(seen.values()) == [None]
+    assert os.environ["MALLOC_TRIM_THRESHOLD_"] == "65536"
