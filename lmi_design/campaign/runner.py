@@ -112,13 +112,9 @@ def _check_simulate_options(spec: CampaignSpec) -> None:
 def _check_values(spec: CampaignSpec, values: dict) -> dict[str, str]:
     out = {}
     for check in spec.checks:
-        measured = values.get(check.measured)
         bound = values.get(check.bound) if isinstance(check.bound, str) else check.bound
-        if isinstance(measured, bool) or isinstance(bound, bool) or not all(
-                isinstance(x, (int, float)) for x in (measured, bound)):
-            out[f"check.{check.name}"] = "missing"
-        else:
-            out[f"check.{check.name}"] = "held" if check.holds(float(measured), float(bound)) else "violated"
+        horizon = values.get(check.horizon) if check.horizon is not None else None
+        out[f"check.{check.name}"] = check.verdict(values.get(check.measured), bound, horizon)
     return out
 
 

@@ -33,6 +33,7 @@ A campaign file is TOML::
     measured = "metrics.settling_time"
     bound = "bounds.t_max"
     relation = "<="
+    horizon = "metrics.t_end"           # optional: no settling time in a run this long = violated
 
     [simulate]                          # keyword options of the design's simulate_certificate
     t_end = 10.0
@@ -199,18 +200,26 @@ class RandomVary:
 class BoundCheck:
     """``measured relation bound`` at every point, both dotted names into ``bounds.*``/``metrics.*``.
 
-    ``bound`` may also be a number. A point where either side is missing records ``"missing"``.
+    ``bound`` may also be a number. A point where either side is missing records ``"missing"``,
+    except with ``horizon``: for a measured *time* that a run reports as missing when the event
+    never happened (a convergence or entry time of a run that never converged), ``horizon`` names
+    the run's length, and a missing time in a run at least as long as the bound is ``"violated"``
+    (the event did not happen by the bound); in a shorter run it stays ``"missing"`` (undecided).
+    Only with ``<=`` and ``<``.
 
     Examples
     --------
     >>> BoundCheck(name="T", measured="metrics.t", bound="bounds.t_max").holds(1.0, 2.0)
     True
+    >>> BoundCheck(name="T", measured="metrics.t", bound=2.0, horizon="metrics.t_end").verdict(None, 2.0, 5.0)
+    'violated'
     """
 
     name: str
     measured: str
     bound: str | float
     relation: str = "<="
+    horizon: str | None = None
 
     def __post_init__(self) -> None:
         _text(self.name, "check.name")
@@ -218,6 +227,24 @@ class BoundCheck:
         if not isinstance(self.bound, str):
             object.__setattr__(self, "bound", finite_number(self.bound, f"check[{self.name}].bound"))
         _text(self.relation, f"check[{self.name}].relation", RELATIONS)
+        if self.horizon is not None:
+            _text(self.horizon, f"check[{self.name}].horizon")
+            if self.relation not in ("<=", "<"):
+                raise SpecError(f"check[{self.name}].horizon", "expected only with relation '<=' or '<' (a time "
+                                                               f"that must come by the bound), got {self.relation!r}")
+
+    def verdict(self, measured: Any, bound: Any, horizon: Any = None) -> str:
+        """``"held"``, ``"violated"`` or ``"missing"`` for the point's values (class doc)."""
+        def number(x: Any) -> bool:  # an infinite or NaN time compares as it must: not by the bound
+            return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+        if not number(bound):
+            return "missing"
+        if number(measured):
+            return "held" if self.holds(float(measured), float(bound)) else "violated"
+        if measured is None and self.horizon is not None and number(horizon) and horizon >= bound:
+            return "violated"
+        return "missing"
 
     def holds(self, measured: float, bound: float) -> bool:
         """Whether ``measured relation bound``."""
@@ -288,7 +315,8 @@ class CampaignSpec:
             raise SpecError("campaign.run", "expected 'simulate' or 'both' with [simulate] options or checks "
                                             "on metrics.*, got 'design'")
         for name in (*self.outputs, *(c.measured for c in self.checks),
-                     *(c.bound for c in self.checks if isinstance(c.bound, str))):
+                     *(c.bound for c in self.checks if isinstance(c.bound, str)),
+                     *(c.horizon for c in self.checks if c.horizon is not None)):
             if _side(name) not in ("bounds", "metrics", "gains"):
                 raise SpecError(f"output {name!r}", "expected a name starting bounds., metrics. or gains.")
         from lmi_design.campaign.points import check_keys  # the override rules live with the points
@@ -332,7 +360,7 @@ class CampaignSpec:
         for k, c in enumerate(checks):
             if not isinstance(c, Mapping):
                 raise SpecError(f"check[{k}]", f"expected a table, got {c!r}")
-            _unknown(c, {"name", "measured", "bound", "relation"}, f"check[{k}]")
+            _unknown(c, {"name", "measured", "bound", "relation", "horizon"}, f"check[{k}]")
         simulate = table.get("simulate", {})
         if not isinstance(simulate, Mapping):
             raise SpecError("simulate", f"expected a [simulate] table, got {simulate!r}")
@@ -345,7 +373,8 @@ class CampaignSpec:
                    outputs=tuple(outputs), grid=tuple(GridAxis.from_dict(a, k) for k, a in enumerate(grid)),
                    draws=random.get("draws", 0), vary=tuple(RandomVary.from_dict(v, k) for k, v in enumerate(vary)),
                    checks=tuple(BoundCheck(name=c.get("name", f"check{k}"), measured=c.get("measured"),
-                                           bound=c.get("bound"), relation=c.get("relation", "<="))
+                                           bound=c.get("bound"), relation=c.get("relation", "<="),
+                                           horizon=c.get("horizon"))
                                 for k, c in enumerate(checks)),
                    simulate=dict(simulate))
 

@@ -27,6 +27,7 @@ from hypothesis import strategies as st
 from lmi_design.campaign import CampaignSpec, expand_points, load_campaign, run_campaign, run_point
 from lmi_design.campaign.points import draw_seed
 from lmi_design.campaign.report import plot_campaign, summarise
+from lmi_design.campaign.spec import BoundCheck
 from lmi_design.campaign.store import ResultStore, columns_for
 from lmi_design.cli import main
 from lmi_design.pipeline import design_config
@@ -150,6 +151,12 @@ def test_modes_and_link_drops():
     ({"campaign": {"design": "delay-stability"}, "check": [{"name": "t", "measured": "metrics.x", "bound": 1.0}]},
      "campaign.run", "'simulate' or 'both'"),
     ({"campaign": {"design": "delay-stability", "outputs": ["h"]}}, "output 'h'", "bounds., metrics. or gains."),
+    ({"campaign": {"design": "delay-stability", "run": "simulate"}, "check": [
+        {"name": "t", "measured": "metrics.x", "bound": 1.0, "relation": ">=", "horizon": "metrics.t_end"}]},
+     "check[t].horizon", "'<=' or '<'"),
+    ({"campaign": {"design": "delay-stability", "run": "simulate"}, "check": [
+        {"name": "t", "measured": "metrics.x", "bound": 1.0, "horizon": "t_end"}]},
+     "output 't_end'", "bounds., metrics. or gains."),
     ({"campaign": {"design": "delay-stability", "colour": 1}}, "campaign.colour", "unknown key"),
     ({"campaign": {"design": "delay-stability"}, "grid": [{"key": "system.h", "values": [1]},
                                                           {"key": "system.h", "values": [2]}]},
@@ -358,6 +365,24 @@ def test_monte_carlo_checks_and_the_loud_violation(tmp_path, capsys):
     paths = plot_campaign(spec, rows, tmp_path / "mc" / "plots")
     assert {p.name for p in paths} == {"hist_estimator.png", "hist_too_tight.png"}
     assert columns_for(spec)[-10:-8] == ("check.estimator", "check.too_tight")
+
+
+def test_a_missing_time_in_a_run_past_the_bound_is_a_violation_not_missing():
+    # A convergence or entry time is None when the event never happened in the run: with horizon,
+    # a run at least as long as the bound refutes it; a shorter run decides nothing.
+    timed = BoundCheck(name="T", measured="metrics.t", bound="bounds.T", horizon="metrics.t_end")
+    assert [timed.verdict(m, 10.0, h) for m, h in ((3.0, 20.0), (12.0, 20.0), (None, 20.0), (None, 10.0),
+                                                    (None, 5.0), (None, None), (3.0, None))] == [
+        "held", "violated", "violated", "violated", "missing", "missing", "held"]
+    plain = BoundCheck(name="T", measured="metrics.t", bound="bounds.T")
+    assert plain.verdict(None, 10.0, 20.0) == "missing" and plain.verdict(float("inf"), 10.0) == "violated"
+    assert timed.verdict(True, 10.0, 20.0) == "missing" and timed.verdict(3.0, None, 20.0) == "missing"
+    spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability", "run": "simulate"},
+                                   "check": [{"name": "T", "measured": "metrics.t", "bound": "bounds.T",
+                                              "horizon": "metrics.t_end"}]})
+    from lmi_design.campaign.runner import _check_values
+
+    assert _check_values(spec, {"metrics.t": None, "bounds.T": 10.0, "metrics.t_end": 20.0}) == {"check.T": "violated"}
 
 
 # --- the shipped campaigns -------------------------------------------------------------------------
