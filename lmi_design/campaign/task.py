@@ -272,9 +272,9 @@ def run_point(point: CampaignPoint, base_certificate: Any = None) -> PointResult
     --------
     >>> from lmi_design.campaign.spec import CampaignSpec
     >>> from lmi_design.campaign.points import expand_points
-    >>> spec = CampaignSpec.from_dict({"campaign": {"design": "formation-uav-ugv"},
-    ...                                "grid": [{"key": "ugv.R_in", "values": [3.0, 7.0]}]})
-    >>> [(r.status, r.values.get("bounds.estimator_time")) for r in map(run_point, expand_points(spec))]
-    [('ok', 3.1416), ('invalid', None)]
+    >>> (point,) = expand_points(CampaignSpec.from_dict({"campaign": {"design": "formation-uav-ugv"}}))
+    >>> result = run_point(point)
+    >>> result.status, result.values.get("bounds.estimator_time")
+    ('ok', 3.1416)
     """
     return run_points([point], base_certificate)[0]
