@@ -53,19 +53,36 @@ class Progress:
 
 
 class ProgressBar:
-    """Writes :class:`Progress` lines to a stream: in place on a terminal, else at most every ``every`` s."""
+    """Writes :class:`Progress` lines to a stream: in place on a terminal, else (a log file) a line
+    whenever another whole percent of the points is finished, and the last one.
 
-    def __init__(self, stream: TextIO | None = None, *, every: float = 5.0) -> None:
+    A log gets at most about a hundred lines however large the campaign, and never lags: a line
+    held back for a time limit would wait for the next finished task, minutes later when a task is
+    a batch of many points.
+
+    Examples
+    --------
+    >>> import io
+    >>> log = io.StringIO()
+    >>> bar = ProgressBar(log)
+    >>> for done in (1, 2, 3, 150, 200):
+    ...     bar(Progress(total=200, skipped=0, done=done, failed=0, elapsed=float(done)))
+    >>> [line.split()[1] for line in log.getvalue().splitlines()]
+    ['1/200', '2/200', '150/200', '200/200']
+    """
+
+    def __init__(self, stream: TextIO | None = None) -> None:
         self.stream = stream if stream is not None else sys.stderr
-        self.every = every
-        self._last = -float("inf")
+        self._percent = -1
         self._tty = bool(getattr(self.stream, "isatty", lambda: False)())
 
     def __call__(self, state: Progress) -> None:
         final = state.remaining == 0
         if self._tty:
             self.stream.write("\r" + state.line() + ("\n" if final else ""))
-        elif final or state.elapsed - self._last >= self.every:
-            self.stream.write(state.line() + "\n")
-            self._last = state.elapsed
+        else:
+            percent = 100 * (state.skipped + state.done) // state.total if state.total else 100
+            if final or percent > self._percent:
+                self.stream.write(state.line() + "\n")
+                self._percent = percent
         self.stream.flush()
