@@ -77,8 +77,9 @@ def summarise(spec: CampaignSpec, rows: Sequence[Mapping[str, str]], *, wall_s: 
         verdicts = [row.get(column, "missing") for row in rows]
         held, violated = verdicts.count("held"), verdicts.count("violated")
         bound = check.bound if isinstance(check.bound, str) else f"{check.bound:g}"
+        horizon = "; a time that never came in a run past the bound counts as violated" if check.horizon else ""
         lines.append(f"  check {check.name} ({check.measured} {check.relation} {bound}): held in {held} of "
-                     f"{held + violated} points with both values ({verdicts.count('missing')} missing)")
+                     f"{held + violated} decided points ({verdicts.count('missing')} missing{horizon})")
         if violated:
             bad = [row["point"] for row in rows if row.get(column) == "violated"]
             lines.append(f"  !!! FINDING: {check.name} VIOLATED in {violated} points: {', '.join(bad[:20])}"
