@@ -50,10 +50,16 @@ class _BatchLoop(_Loop):
         law = ProposedLaw(problem, iota=np.stack([p.iota() for p in problems]))
         initial = np.stack([np.stack([np.array(p.initial_angles), np.array(p.initial_rates)], axis=-1)
                             for p in problems])
-        super().__init__(problem, default_rules(problem), law, options, None, initial)
         g = problem.gains
         self.gap_bound, self.T = g.g + g.g_bar, g.T
-        channels, computed = self.shape[:-1], (len(problems), len(self.self_rows), *self.shape[-3:-1])
+        super().__init__(problem, default_rules(problem), law, options, None, initial)
+        # the time tables hold every stage time of a block for every draw: fewer steps a block keep
+        # them near 40 MB (a block's values do not depend on its length)
+        self._BLOCK = min(self._BLOCK, max(5, 2500 // len(problems)))
+
+    def _allocate(self, channels: tuple[int, ...]) -> None:
+        # running summaries instead of the per-step log, and only the records the metrics read
+        computed = (channels[0], len(self.self_rows), *channels[-2:])
         self.counts = np.zeros(channels, dtype=np.int64)
         self.last_time = np.zeros(channels)
         self.min_realised = np.full(channels, np.inf)
@@ -64,9 +70,6 @@ class _BatchLoop(_Loop):
         self.min_computed = np.full(computed, np.inf)
         self.below, self.computed = np.zeros(computed, dtype=np.int64), np.zeros(computed, dtype=np.int64)
         self.records = {key: np.empty((self.n_records, *channels)) for key in _RECORDED}
-        # the time tables hold every stage time of a block for every draw: fewer steps a block keep
-        # them near 40 MB (a block's values do not depend on its length)
-        self._BLOCK = min(self._BLOCK, max(5, 2500 // len(problems)))
 
     def log(self, t: float, step: int, fires: np.ndarray, command: np.ndarray, held: np.ndarray) -> None:
         # an execution after the first: its gap is ϵ* against the command held since the previous one

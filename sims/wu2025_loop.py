@@ -156,8 +156,9 @@ class _Loop:
     constant over a step is computed once at the node (the saturated held command) and the node's
     law signals are reused by the first stage, which evaluates at the same ``(t, x)``. The log keeps,
     at every step, which channels executed, ``ϵ*`` and (self-triggered rows) the interval (36);
-    :meth:`schemes` turns it into the per-channel records (:meth:`log` and :meth:`record` are what a
-    batch of draws replaces, to keep summaries instead).
+    :meth:`schemes` turns it into the per-channel records (:meth:`_allocate`, :meth:`log`,
+    :meth:`log_interval` and :meth:`record_node` are what a batch of draws replaces, to keep
+    summaries instead).
     """
 
     _BLOCK = 250  # steps whose stage times are evaluated at once (sims.wu2025_times)
@@ -185,18 +186,19 @@ class _Loop:
         self.next_time = np.zeros(channels)
         self.previous: np.ndarray | None = None
         self.node_state: tuple[float, np.ndarray, Any] | None = None   # (t, x, signals) of the last node
-        # the per-step log (step = index) and the records every record_every steps
-        logged = (self.steps + 1) * (not draws)   # a batch of draws keeps summaries instead (log)
-        self.fired = np.zeros((logged, *channels), dtype=bool)
-        self.commands = np.full((logged, *channels), np.nan)
-        self.intervals = np.full((self.steps + 1, len(self.self_rows), n, 3), np.nan) if not draws else None
         self.done = -1
-        n_records = self.steps // self.record_every + 1 + (self.steps % self.record_every != 0)
-        self.n_records = n_records
-        self.record = {key: np.empty((n_records, *channels)) for key in ("beta1", "beta2", "command", "applied")} \
-            if not draws else {}
+        self.n_records = self.steps // self.record_every + 1 + (self.steps % self.record_every != 0)
         self.count = 0
         self.report_every = max(1, self.steps // 10)
+        self._allocate(channels)
+
+    def _allocate(self, channels: tuple[int, ...]) -> None:
+        """What :meth:`log`, :meth:`log_interval` and :meth:`record_node` fill: the per-step log
+        (step = index) and the records every ``record_every`` steps."""
+        self.fired = np.zeros((self.steps + 1, *channels), dtype=bool)
+        self.commands = np.full((self.steps + 1, *channels), np.nan)
+        self.intervals = np.full((self.steps + 1, len(self.self_rows), *channels[-2:]), np.nan)
+        self.record = {key: np.empty((self.n_records, *channels)) for key in ("beta1", "beta2", "command", "applied")}
 
     def unpack(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         block = x.reshape(self.shape)
