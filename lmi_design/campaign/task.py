@@ -140,9 +140,12 @@ class _Point:
     def __init__(self, point: CampaignPoint) -> None:
         self.point = point
         self.timings = {"design_s": 0.0, "verify_s": 0.0, "simulate_s": 0.0}
-        self.certificate: Any = None
-        self.kept: dict[str, Any] = {}
+        self.kept: dict[str, Any] = {}  # what the result keeps: the values and the certificate
         self.done: PointResult | None = None
+
+    @property
+    def certificate(self) -> Any:
+        return self.kept.get("certificate")
 
     @property
     def simulates(self) -> bool:
@@ -180,7 +183,6 @@ class _Point:
                 return
             certificate = outcome.certificate
         self.timings["design_s"] = time.perf_counter() - started
-        self.certificate = certificate
         self.kept = {"values": {**flatten(certificate.bounds, "bounds"), **flatten(certificate.gains, "gains")},
                      "certificate": certificate}
         if point.run in ("design", "both") or base_certificate is not None:
