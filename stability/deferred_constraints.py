@@ -116,7 +116,8 @@ def iota_limit(lower0: ArrayLike, upper0: ArrayLike, state0: ArrayLike) -> np.nd
     if np.any(lower0 <= 0) or np.any(upper0 <= 0):
         raise SpecError("bounds", "expected C_lower(0) > 0 and C_upper(0) > 0 (the region is -C_lower < L < C_upper)")
     size = np.abs(state0)
-    with np.errstate(divide="ignore"):
+    # a subnormal |L(0)| overflows the ratio to inf, which is the right limit (the min with 1 decides)
+    with np.errstate(divide="ignore", over="ignore"):
         ratio = np.minimum(np.where(size > 0, lower0 / size, np.inf), np.where(size > 0, upper0 / size, np.inf))
     return np.minimum(1.0, ratio)
 

@@ -49,6 +49,15 @@ def test_iota_limit_puts_the_shifted_state_inside():
 
 
 @settings(max_examples=200, deadline=None)
+@given(st.floats(0.1, 10), st.floats(0.1, 10), st.floats(-1e3, 1e3, allow_subnormal=True))
+def test_iota_limit_is_in_the_unit_interval_for_any_state(lower0, upper0, state0):
+    # a subnormal state overflows the ratio (CI found 5e-324); the limit is then 1, not a warning
+    limit = float(iota_limit([lower0], [upper0], [state0])[0])
+    assert 0 < limit <= 1
+    assert -lower0 < 0.999 * limit * state0 < upper0
+
+
+@settings(max_examples=200, deadline=None)
 @given(st.floats(0.1, 10), st.floats(0.1, 10), st.floats(-0.999, 0.999))
 def test_transform_inverse_gradient_and_blow_up(lower, upper, fraction):
     s = fraction * (upper if fraction > 0 else lower)
