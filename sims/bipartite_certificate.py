@@ -48,6 +48,7 @@ from sims.engine import SimulationOptions
 from sims.hull import hull_distances
 from sims.kang2025_cases import KANG2025_AMPLITUDE, KANG2025_FREQUENCY, KANG2025_P0, KANG2025_V0
 from sims.record import write_run
+from stability._checks import in_sequence
 from stability.errors import SpecError
 from stability.switching_topologies import KANG2025_TOPOLOGIES, load_topologies
 
@@ -320,7 +321,8 @@ def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = 
     ------
     SpecError
         Not a sequence (field ``certificates``), or what :func:`simulate_certificate` raises for a
-        certificate (before anything is integrated; a note names the certificate's index).
+        certificate (before anything is integrated; the field under ``certificates[i]``, e.g.
+        ``certificates[1].dt``).
 
     Examples
     --------
@@ -344,9 +346,8 @@ def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = 
             grid = _grid(certificate, scenario, t_end, dt)
             _check_step(scenario, grid[1])
             options = SimulationOptions(dt=grid[1], t_end=grid[0], record_every=grid[2], method="ros2")
-        except SpecError as exc:
-            exc.add_note(f"in certificates[{k}]")
-            raise
+        except SpecError as error:
+            raise in_sequence(error, "certificates", k) from error
         draws.append((scenario, setup, _bounds(certificate), grid))
         groups.setdefault(_group_key(certificate, scenario, grid), (options, []))[1].append(k)
     metrics: list[dict[str, Any]] = [{}] * len(draws)

@@ -27,7 +27,7 @@ from typing import Any, Callable
 from sims.record import stderr_progress, write_run
 from sims.wu2025_loop import AttitudeRun, simulate_attitude
 from sims.wu2025_metrics import PAPER_TABLE1, PAPER_TABLE2, attitude_metrics
-from stability._checks import prefixed
+from stability._checks import in_sequence
 from stability.errors import SpecError
 from stability.wu2025_parameters import wu2025_settling_bound
 from stability.wu2025_problem import AttitudeProblem
@@ -146,7 +146,7 @@ def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = 
     Raises
     ------
     SpecError
-        As :func:`simulate_certificate`, the field prefixed with ``certificates[i]``.
+        As :func:`simulate_certificate`, the field under ``certificates[i]`` (``certificates[1].design``).
 
     Examples
     --------
@@ -165,11 +165,10 @@ def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = 
         raise SpecError("certificates", f"expected a sequence of certificates, got {type(certificates).__name__}")
     read, groups = [], {}
     for i, certificate in enumerate(certificates):
-        name = f"certificates[{i}]"
         try:
-            problem, horizon, dt = _read(certificate, t_end, name=name)
+            problem, horizon, dt = _read(certificate, t_end)
         except SpecError as error:
-            raise (error if error.field.startswith(name) else prefixed(error, name)) from None
+            raise in_sequence(error, "certificates", i) from error
         read.append((problem, horizon, dt))
         common = {key: value for key, value in certificate.problem.items() if key != "initial"}
         key = (json.dumps(common, sort_keys=True, default=repr), horizon, dt)
@@ -200,11 +199,11 @@ def _check_baseline(baseline: Any) -> None:
         raise SpecError("baseline", f"expected true or false, got {baseline!r}")
 
 
-def _read(certificate: Any, t_end: float | None, *, name: str = "certificate") -> tuple[AttitudeProblem, float, float]:
-    """A certificate's problem, horizon and step (``name``: the certificate's field in an error)."""
+def _read(certificate: Any, t_end: float | None) -> tuple[AttitudeProblem, float, float]:
+    """A certificate's problem, horizon and step."""
     design = getattr(certificate, "design", None)
     if design != DESIGN_NAME:
-        raise SpecError(f"{name}.design", f"expected {DESIGN_NAME!r}, got {design!r}")
+        raise SpecError("certificate.design", f"expected {DESIGN_NAME!r}, got {design!r}")
     problem = AttitudeProblem.from_dict(certificate.problem)
     table = certificate.problem.get("simulation", {})
     horizon = float(t_end if t_end is not None else table.get("t_end", DEFAULT_T_END))

@@ -40,7 +40,7 @@ from sims.xiong2025_loop import (COMPENSATIONS, ConsensusRun, ConsensusSetting, 
                                  simulate_consensus, simulate_observer)
 from sims.xiong2025_metrics import (TRACKING_THRESHOLD, ConsensusMetrics, consensus_metrics, observer_metrics,
                                     paper_comparison)
-from stability._checks import finite_number
+from stability._checks import finite_number, in_sequence
 from stability.errors import SpecError
 from stability.xiong2025_example import Xiong2025Parameters
 
@@ -200,7 +200,8 @@ def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = 
     ------
     SpecError
         Not a sequence, an unknown or repeated controller, or a certificate
-        :func:`simulate_certificate` refuses (the field names its index).
+        :func:`simulate_certificate` refuses (the field under ``certificates[i]``, e.g.
+        ``certificates[1].design``).
 
     Examples
     --------
@@ -221,7 +222,7 @@ def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = 
         try:
             runs.append(_run_grid(certificate, t_end))
         except SpecError as error:
-            raise SpecError(f"certificates[{i}]", str(error)) from error
+            raise in_sequence(error, "certificates", i) from error
         groups.setdefault(_group_key(certificate, *runs[-1][1:]), []).append(i)
     out: list[dict] = [{} for _ in certificates]
     for members in groups.values():

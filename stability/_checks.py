@@ -1,4 +1,4 @@
-"""Private argument checks shared by the kang2025 and settling-time modules.
+"""Private argument checks shared by the stability and simulation modules.
 
 A finite-number check that raises :class:`~stability.errors.SpecError` naming
 the field, the exponent pair ``0 < p < 1 < q`` of a fixed-time inequality, and
@@ -88,6 +88,24 @@ def prefixed(error: SpecError, prefix: str) -> SpecError:
     'gains.c: expected 0 < c < 1, got 2'
     """
     return type(error)(f"{prefix}.{error.field}", str(error)[len(error.field) + 2:])
+
+
+def in_sequence(error: SpecError, sequence: str, index: int) -> SpecError:
+    """``error`` raised for item ``index`` of ``sequence``: its field under ``sequence[index]``.
+
+    A field that names the item itself (``certificate.design``, the name a single-item call uses)
+    loses that first part, so a batch and a single call name the same field.
+
+    Examples
+    --------
+    >>> str(in_sequence(SpecError("certificate.design", "expected 'x', got 'y'"), "certificates", 2))
+    "certificates[2].design: expected 'x', got 'y'"
+    >>> in_sequence(SpecError("dt", "expected dt > 0, got 0"), "certificates", 0).field
+    'certificates[0].dt'
+    """
+    item = sequence[:-1] if sequence.endswith("s") else sequence
+    field = error.field.removeprefix(f"{item}.")
+    return type(error)(f"{sequence}[{index}].{field}", str(error)[len(error.field) + 2:])
 
 
 def nested_floats(array: np.ndarray) -> Any:

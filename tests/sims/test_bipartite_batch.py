@@ -64,9 +64,10 @@ def test_bad_input_is_named(draws):
     assert simulate_certificates([], comparisons=False) == []
     with pytest.raises(SpecError, match="certificates: expected a sequence"):
         simulate_certificates(draws[0], comparisons=False)
-    with pytest.raises(SpecError, match="dt") as caught:
+    with pytest.raises(SpecError, match=r"^certificates\[1\]\.dt: expected dt dividing"):
         simulate_certificates([draws[0], moved(draws[0], 0.0, dt=7e-4)], comparisons=False)
-    assert "in certificates[1]" in caught.value.__notes__
+    with pytest.raises(SpecError, match=r"^certificates\[0\]\.design: expected"):
+        simulate_certificates([draws[0].replace(design="consensus-asde")], comparisons=False)
 
 
 @settings(max_examples=8, deadline=None)

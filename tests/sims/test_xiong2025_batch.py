@@ -113,7 +113,7 @@ def test_with_controllers_it_is_a_loop_over_simulate_certificate(draws):
 def test_bad_input_is_named(draws):
     with pytest.raises(SpecError, match="certificates: expected a sequence"):
         simulate_certificates(draws[0], controllers=())
-    with pytest.raises(SpecError, match=r"certificates\[1\]: certificate.design"):
+    with pytest.raises(SpecError, match=r"certificates\[1\]\.design: expected"):
         simulate_certificates([draws[0], draws[0].replace(design="bipartite-switching")], controllers=())
     with pytest.raises(SpecError, match="controllers"):
         simulate_certificates(draws, controllers=["asde", "asde"])
