@@ -326,7 +326,10 @@ def test_a_separate_scheduler_with_two_workers_and_a_lost_worker(tmp_path, loopb
     killed = {"done": False}
 
     def kill_one_worker(state):
-        if not killed["done"] and state.done >= 5:
+        # only once it has finished a point (rows stream to disk), so that both workers ran points:
+        # under load the other worker alone may finish the first five (seen in a loaded run)
+        if not killed["done"] and state.done >= 5 and any(
+                r["worker"].endswith(f":{worker.pid}") for r in read_rows(out)):
             os.killpg(worker.pid, signal.SIGKILL)  # its running task must be retried on the other worker
             killed["done"] = True
 
