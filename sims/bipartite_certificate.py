@@ -48,7 +48,7 @@ from sims.engine import SimulationOptions
 from sims.hull import hull_distances
 from sims.kang2025_cases import KANG2025_AMPLITUDE, KANG2025_FREQUENCY, KANG2025_P0, KANG2025_V0
 from sims.record import write_run
-from stability._checks import in_sequence
+from stability._checks import in_sequence, item_sequence
 from stability.errors import SpecError
 from stability.switching_topologies import KANG2025_TOPOLOGIES, load_topologies
 
@@ -335,8 +335,7 @@ def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = 
     >>> both[0] == simulate_certificate(c, t_end=0.05, comparisons=False).metrics, both[1]["setup"]["p0"][0]
     (True, [3.5, 4.5])
     """
-    if isinstance(certificates, (str, bytes)) or not isinstance(certificates, Sequence):
-        raise SpecError("certificates", f"expected a sequence of certificates, got {type(certificates).__name__}")
+    item_sequence(certificates, "certificates")
     if comparisons:
         return [simulate_certificate(c, t_end=t_end, dt=dt, comparisons=True).metrics for c in certificates]
     draws, groups = [], {}

@@ -27,7 +27,7 @@ from typing import Any, Callable
 from sims.record import stderr_progress, write_run
 from sims.wu2025_loop import AttitudeRun, simulate_attitude
 from sims.wu2025_metrics import PAPER_TABLE1, PAPER_TABLE2, attitude_metrics
-from stability._checks import in_sequence
+from stability._checks import in_sequence, item_sequence
 from stability.errors import SpecError
 from stability.wu2025_parameters import wu2025_settling_bound
 from stability.wu2025_problem import AttitudeProblem
@@ -161,8 +161,7 @@ def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = 
     from sims._wu2025_batch import simulate_draws
 
     _check_baseline(baseline)
-    if isinstance(certificates, (str, bytes)) or not isinstance(certificates, Sequence):
-        raise SpecError("certificates", f"expected a sequence of certificates, got {type(certificates).__name__}")
+    item_sequence(certificates, "certificates")
     read, groups = [], {}
     for i, certificate in enumerate(certificates):
         try:

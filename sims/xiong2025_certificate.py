@@ -40,7 +40,7 @@ from sims.xiong2025_loop import (COMPENSATIONS, ConsensusRun, ConsensusSetting, 
                                  simulate_consensus, simulate_observer)
 from sims.xiong2025_metrics import (TRACKING_THRESHOLD, ConsensusMetrics, consensus_metrics, observer_metrics,
                                     paper_comparison)
-from stability._checks import finite_number, in_sequence
+from stability._checks import finite_number, in_sequence, item_sequence
 from stability.errors import SpecError
 from stability.xiong2025_example import Xiong2025Parameters
 
@@ -213,8 +213,7 @@ def simulate_certificates(certificates: Sequence[Any], *, t_end: float | None = 
     stability.errors.SpecError: controllers: expected distinct names among ['asde', 'acdn', 'cdn', 'nbcdc'] (none: the DFTO alone), got ['pid']
     """
     names = _controller_names(controllers)
-    if isinstance(certificates, (str, bytes)) or not isinstance(certificates, Sequence):
-        raise SpecError("certificates", f"expected a sequence of certificates, got {type(certificates).__name__}")
+    item_sequence(certificates, "certificates")
     if names:
         return [simulate_certificate(c, t_end=t_end, controllers=names).metrics for c in certificates]
     runs, groups = [], {}

@@ -90,6 +90,23 @@ def prefixed(error: SpecError, prefix: str) -> SpecError:
     return type(error)(f"{prefix}.{error.field}", str(error)[len(error.field) + 2:])
 
 
+def item_sequence(value: Any, name: str) -> Sequence:
+    """``value`` if it is a sequence of items (not a string), else a :class:`SpecError` naming ``name``.
+
+    Examples
+    --------
+    >>> item_sequence([1, 2], "certificates")
+    [1, 2]
+    >>> item_sequence("abc", "certificates")
+    Traceback (most recent call last):
+    ...
+    stability.errors.SpecError: certificates: expected a sequence of certificates, got str
+    """
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence):
+        raise SpecError(name, f"expected a sequence of {name}, got {type(value).__name__}")
+    return value
+
+
 def in_sequence(error: SpecError, sequence: str, index: int) -> SpecError:
     """``error`` raised for item ``index`` of ``sequence``: its field under ``sequence[index]``.
 
