@@ -87,7 +87,7 @@ def prefixed(error: SpecError, prefix: str) -> SpecError:
     >>> str(prefixed(SpecError("c", "expected 0 < c < 1, got 2"), "gains"))
     'gains.c: expected 0 < c < 1, got 2'
     """
-    return type(error)(f"{prefix}.{error.field}", str(error)[len(error.field) + 2:])
+    return error.renamed(f"{prefix}.{error.field}")
 
 
 def item_sequence(value: Any, name: str) -> Sequence:
@@ -121,8 +121,7 @@ def in_sequence(error: SpecError, sequence: str, index: int) -> SpecError:
     'certificates[0].dt'
     """
     item = sequence[:-1] if sequence.endswith("s") else sequence
-    field = error.field.removeprefix(f"{item}.")
-    return type(error)(f"{sequence}[{index}].{field}", str(error)[len(error.field) + 2:])
+    return error.renamed(f"{sequence}[{index}].{error.field.removeprefix(f'{item}.')}")
 
 
 def nested_floats(array: np.ndarray) -> Any:

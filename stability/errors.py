@@ -37,11 +37,22 @@ class SpecError(ToolboxError, ValueError):
         Dotted path of the offending field, e.g. ``"system.A"``.
     message : str
         What was expected and what was found.
+
+    Examples
+    --------
+    >>> error = SpecError("c", "expected 0 < c < 1, got 2")
+    >>> str(error.renamed("gains.c"))
+    'gains.c: expected 0 < c < 1, got 2'
     """
 
     def __init__(self, field: str, message: str) -> None:
         self.field = field
+        self.message = message
         super().__init__(f"{field}: {message}")
+
+    def renamed(self, field: str) -> SpecError:
+        """The same error, of the same class and message, naming ``field`` (a caller's fuller path)."""
+        return type(self)(field, self.message)
 
 
 class DimensionError(SpecError):

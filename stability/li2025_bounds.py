@@ -84,7 +84,7 @@ def estimator_settling(uav: Any) -> dict[str, SettlingTime]:
         try:
             a, b, c = estimator_lemma1_constants(C, D, uav.m)
         except SpecError as error:  # name the coordinate: C[0] is C_x
-            raise SpecError(f"uav.{error.field}[{name}]", str(error)[len(error.field) + 2:]) from None
+            raise SpecError(f"uav.{error.field}[{name}]", error.message) from None
         out[name] = symmetric_fixed_time_bound(a, b, c)
     return out
 

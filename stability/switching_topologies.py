@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from stability._checks import readonly
+from stability._checks import prefixed, readonly
 from stability.balance import apply_gauge, structural_balance
 from stability.errors import DimensionError, GraphError, SpecError
 from stability.network import Network, agent_label
@@ -341,11 +341,6 @@ class SwitchingTopologies:
         }
 
 
-def _prefixed(exc: SpecError, prefix: str) -> SpecError:
-    message = str(exc)[len(exc.field) + 2:]
-    return type(exc)(f"{prefix}.{exc.field}", message)
-
-
 def load_topologies(text_or_mapping: str | Mapping[str, Any]) -> SwitchingTopologies:
     """Read switching topologies from TOML text or the equivalent mapping.
 
@@ -428,7 +423,7 @@ def load_topologies(text_or_mapping: str | Mapping[str, Any]) -> SwitchingTopolo
             net = Network.from_edges(edges, n_followers=data["followers"],
                                      n_leaders=data["leaders"])
         except SpecError as exc:
-            raise _prefixed(exc, where) from None
+            raise prefixed(exc, where) from None
         except GraphError as exc:
             raise GraphError(f"{where}.{exc}") from None
         nets.append(net)
