@@ -85,10 +85,11 @@ def integrate(scenario: BipartiteScenario, initial: np.ndarray, options: Simulat
         pieces = loop.evaluate(X)
         K1 = loop.derivative(0.0, X, pieces)
         healthy = np.isfinite(K1).all(axis=1)
-        for row in np.flatnonzero(~healthy):
-            diverged_at[draws[row]] = 0.0
-        X, K1, draws = X[healthy], K1[healthy], draws[healthy]
-        pieces = loop.evaluate(X)
+        if not healthy.all():
+            for row in np.flatnonzero(~healthy):
+                diverged_at[draws[row]] = 0.0
+            X, K1, draws = X[healthy], K1[healthy], draws[healthy]
+            pieces = loop.evaluate(X)  # the running draws' rows, as after a step
         for step in range(steps if draws.size else 0):
             t, t_new = step * dt, (step + 1) * dt
             inverse = loop.inverse(h, pieces)
