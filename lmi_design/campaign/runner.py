@@ -30,7 +30,7 @@ from typing import Any
 
 from lmi_design.campaign.points import CampaignPoint, canonical_json, expand_points
 from lmi_design.campaign.progress import Progress
-from lmi_design.campaign.spec import CampaignSpec, load_campaign
+from lmi_design.campaign.spec import CampaignSpec, integer_at_least, load_campaign
 from lmi_design.campaign.store import ResultStore, columns_for
 from lmi_design.campaign.task import PointResult, run_points
 from lmi_design.certificate import write_certificate
@@ -238,12 +238,10 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
     spec = campaign if isinstance(campaign, CampaignSpec) else load_campaign(campaign)
     if fmt not in FORMATS:
         raise SpecError("--format", f"expected one of {', '.join(FORMATS)}, got {fmt!r}")
-    if limit is not None and (isinstance(limit, bool) or not isinstance(limit, int) or limit < 1):
-        raise SpecError("--limit", f"expected an integer >= 1, got {limit!r}")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise SpecError("--workers", f"expected an integer >= 1, got {workers!r}")
-    if batch is not None and (isinstance(batch, bool) or not isinstance(batch, int) or batch < 1):
-        raise SpecError("--batch", f"expected an integer >= 1 (points per task), got {batch!r}")
+    for value, option, meaning in ((limit, "--limit", ""), (workers, "--workers", ""),
+                                   (batch, "--batch", " (points per task)")):
+        if value is not None:
+            integer_at_least(value, option, 1, meaning)
     if scheduler is not None and workers is not None:
         raise SpecError("--workers", "sizes the local cluster only; an existing scheduler keeps its workers")
     if fmt == "parquet":

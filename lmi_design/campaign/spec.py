@@ -56,7 +56,7 @@ from stability._checks import finite_number
 from stability.errors import SpecError
 
 __all__ = ["GridAxis", "RandomVary", "BoundCheck", "CampaignSpec", "load_campaign", "RUN_MODES", "MODES",
-           "DISTRIBUTIONS", "RELATIONS"]
+           "DISTRIBUTIONS", "RELATIONS", "integer_at_least"]
 
 RUN_MODES = ("design", "simulate", "both")
 MODES = ("set", "scale", "add")
@@ -71,6 +71,23 @@ def _text(value: Any, name: str, choices: tuple[str, ...] | None = None) -> str:
         raise SpecError(name, f"expected a non-empty string, got {value!r}")
     if choices is not None and value not in choices:
         raise SpecError(name, f"expected one of {', '.join(choices)}, got {value!r}")
+    return value
+
+
+def integer_at_least(value: Any, name: str, low: int, meaning: str = "") -> int:
+    """``value`` if it is an integer (not a bool) ``>= low``, else a :class:`SpecError` naming ``name``.
+
+    Examples
+    --------
+    >>> integer_at_least(3, "campaign.batch", 1)
+    3
+    >>> integer_at_least(0, "--batch", 1, " (points per task)")
+    Traceback (most recent call last):
+    ...
+    stability.errors.SpecError: --batch: expected an integer >= 1 (points per task), got 0
+    """
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        raise SpecError(name, f"expected an integer >= {low}{meaning}, got {value!r}")
     return value
 
 
@@ -291,14 +308,11 @@ class CampaignSpec:
     def __post_init__(self) -> None:
         _text(self.design, "campaign.design", design_names())
         _text(self.run, "campaign.run", RUN_MODES)
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise SpecError("campaign.seed", f"expected an integer >= 0, got {self.seed!r}")
-        if isinstance(self.draws, bool) or not isinstance(self.draws, int) or self.draws < 0:
-            raise SpecError("random.draws", f"expected an integer >= 0, got {self.draws!r}")
+        integer_at_least(self.seed, "campaign.seed", 0)
+        integer_at_least(self.draws, "random.draws", 0)
         if not isinstance(self.design_once, bool):
             raise SpecError("campaign.design_once", f"expected true or false, got {self.design_once!r}")
-        if isinstance(self.batch, bool) or not isinstance(self.batch, int) or self.batch < 1:
-            raise SpecError("campaign.batch", f"expected an integer >= 1 (points per task), got {self.batch!r}")
+        integer_at_least(self.batch, "campaign.batch", 1, " (points per task)")
         if self.design_once and self.run == "design":
             raise SpecError("campaign.design_once", "expected run = 'simulate' or 'both' (design once, then "
                                                     "verify and simulate each point), got run = 'design'")
