@@ -14,6 +14,7 @@ from __future__ import annotations
 __all__ = [
     "ToolboxError",
     "SpecError",
+    "LimitError",
     "DimensionError",
     "GraphError",
     "MatrixValidationError",
@@ -53,6 +54,29 @@ class SpecError(ToolboxError, ValueError):
     def renamed(self, field: str) -> SpecError:
         """The same error, of the same class and message, naming ``field`` (a caller's fuller path)."""
         return type(self)(field, self.message)
+
+
+class LimitError(SpecError):
+    """An input exceeds a documented size limit (:mod:`stability.limits`); the message names the flag.
+
+    Parameters
+    ----------
+    field, message : str
+        As :class:`SpecError`.
+    limit : str
+        The :class:`~stability.limits.Limits` field exceeded, e.g. ``"max_agents"``.
+    value : object
+        The value found (``None`` when too large to keep).
+    """
+
+    def __init__(self, field: str, message: str, *, limit: str = "", value: object = None) -> None:
+        super().__init__(field, message)
+        self.limit = limit
+        self.value = value
+
+    def renamed(self, field: str) -> "LimitError":
+        """The same error naming ``field``."""
+        return LimitError(field, self.message, limit=self.limit, value=self.value)
 
 
 class DimensionError(SpecError):
