@@ -65,6 +65,9 @@ class DesignEntry:
     example: str
     scenario: str | None = None
     examples: dict[str, str] = field(default_factory=dict)
+    #: Transitional (issue 19): True once the design's rebuild re-derives every key of its
+    #: certificate, so that :func:`lmi_design.verify.unchecked_keys` applies. Removed when all are.
+    closed: bool = False
 
 
 def design_names() -> tuple[str, ...]:

@@ -7,14 +7,23 @@ exact rational arithmetic, and proves each definiteness claim with
 verified Cholesky, an exact LDLᵀ).  It also recomputes every stated gain and
 bound (:class:`~lmi_design.registry.Claim`) and checks the digest.
 
-The answer is VERIFIED only if every condition is proved and every claim
-holds; REFUTED if any condition is disproved, any claim is false, the
-digest is wrong or the decision is malformed; otherwise INCONCLUSIVE.
+The certificate is a closed format: every key under ``problem``,
+``decision``, ``gains``, ``bounds``, ``estimates``, ``assumptions`` and
+``checks`` must be re-derived by the design's ``rebuild`` (a claim of that
+name, a decision variable a condition uses, or a condition it proves);
+a key nothing re-derives is named and the certificate REFUTED
+(:func:`unchecked_keys`).
+
+The answer is VERIFIED only if every condition is proved, every claim
+holds and every key is re-derived; REFUTED if any condition is disproved,
+any claim is false, any key is not re-derived, the digest is wrong or the
+decision is malformed; otherwise INCONCLUSIVE.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
 
 from lmi_design.certificate import Certificate, compute_digest
 from lmi_design.conditions import evaluate_enclosure, evaluate_exact
@@ -25,10 +34,15 @@ from lmi_design.definiteness import (
     prove_positive_definite,
     prove_positive_definite_enclosure,
 )
-from lmi_design.registry import get_design
-from stability.errors import SpecError
+from lmi_design.registry import Rebuilt, get_design
+from stability.errors import LimitError, SpecError
 
-__all__ = ["ConditionResult", "VerificationReport", "verify"]
+__all__ = ["ConditionResult", "VerificationReport", "verify", "unchecked_keys", "condition_check"]
+
+#: Sections whose keys are named one by one by the design's claims (``bounds.Tf_max`` …).
+_KEYED = ("gains", "bounds", "estimates")
+#: Sections a design re-derives as a whole (a claim of exactly this name).
+_WHOLE = ("problem", "assumptions")
 
 
 @dataclass(frozen=True)
@@ -91,6 +105,77 @@ class VerificationReport:
         }
 
 
+def condition_check(name: str, meaning: str, verdict: str = "VERIFIED") -> dict:
+    """The ``checks`` entry of a matrix condition: exactly its name, its proof's verdict and its meaning.
+
+    :func:`verify` compares every such entry with its own proof; designs write them with this
+    function (``verdict="VERIFIED"``: a certificate is issued only when every condition is proved).
+
+    Examples
+    --------
+    >>> condition_check("P>0", "Lyapunov matrix")
+    {'name': 'P>0', 'verdict': 'VERIFIED', 'meaning': 'Lyapunov matrix'}
+    """
+    return {"name": name, "verdict": verdict, "meaning": meaning}
+
+
+def unchecked_keys(certificate: Certificate, rebuilt: Rebuilt, results: Sequence[ConditionResult]) -> list[str]:
+    """The keys of ``certificate`` that nothing in ``rebuilt`` re-derives (empty for a closed certificate).
+
+    * ``problem`` and ``assumptions``: the design must state a claim of exactly that name (it
+      re-derived the whole section from the spec);
+    * ``gains``, ``bounds``, ``estimates``: every key (every leaf of a nested table) is named by a
+      claim (``bounds.Tf_max``), or a table by a claim that compares it whole;
+    * ``decision``: every variable is one the conditions use;
+    * ``checks``: each name once; a matrix condition's entry equals :func:`condition_check` with this
+      run's verdict; any other entry is named by a claim ``checks.<name>``; every condition has its
+      entry.
+
+    Examples
+    --------
+    >>> from lmi_design.conditions import ConditionSet
+    >>> from lmi_design.registry import Claim, Rebuilt
+    >>> cert = Certificate.create(design="x", problem={}, decision={}, gains={}, bounds={"T": 1.0, "extra": 9.0},
+    ...                           assumptions=[], checks=[], solver={"name": "n", "version": "1", "status": "s"})
+    >>> rebuilt = Rebuilt(ConditionSet((), ()), {}, (Claim("problem", {}, {}, True), Claim("assumptions", [], [], True),
+    ...                                              Claim("bounds.T", 1.0, 1.0, True)))
+    >>> unchecked_keys(cert, rebuilt, ())
+    ['bounds.extra']
+    """
+    named = {claim.name for claim in rebuilt.claims}
+    out = [section for section in _WHOLE if section not in named]
+
+    def walk(path: str, value: Any) -> None:
+        if path in named:
+            return
+        if isinstance(value, Mapping) and value:
+            for key, item in value.items():
+                walk(f"{path}.{key}", item)
+        else:
+            out.append(path)
+
+    for section in _KEYED:
+        for key, value in getattr(certificate, section).items():
+            walk(f"{section}.{key}", value)
+    out += [f"decision.{key}" for key in certificate.decision if key not in rebuilt.values]
+    proved = {result.name: result for result in results}
+    seen: set[Any] = set()
+    for index, check in enumerate(certificate.checks):
+        name = check.get("name") if isinstance(check, Mapping) else None
+        if not isinstance(name, str) or name in seen:
+            out.append(f"checks[{index}] ({name!r}: {'repeated' if name in seen else 'no name'})")
+            continue
+        seen.add(name)
+        if name in proved:
+            result = proved[name]
+            if dict(check) != condition_check(name, result.meaning, result.verdict.value):
+                out.append(f"checks.{name} (expected exactly name, verdict {result.verdict.value}, meaning)")
+        elif f"checks.{name}" not in named:
+            out.append(f"checks.{name}")
+    out += [f"checks.{name} (missing)" for name in proved if name not in seen]
+    return out
+
+
 def verify(certificate: Certificate, *, exact_max_size: int = 150) -> VerificationReport:
     """Rebuild and prove every condition of ``certificate``.
 
@@ -110,6 +195,8 @@ def verify(certificate: Certificate, *, exact_max_size: int = 150) -> Verificati
     try:
         entry = get_design(certificate.design)
         rebuilt = entry.rebuild(certificate)
+    except LimitError:
+        raise  # past a documented size limit: the caller's input error, with the flag that lifts it
     except (SpecError, ValueError, KeyError, TypeError) as exc:
         return VerificationReport(
             Verdict.REFUTED, certificate.design, True, (), (), f"problem or decision cannot be rebuilt: {exc}"
@@ -140,8 +227,11 @@ def verify(certificate: Certificate, *, exact_max_size: int = 150) -> Verificati
     false_claims = [c["name"] for c in claims if not c["holds"]]
     refuted = [r.name for r in results if r.verdict is Verdict.REFUTED]
     open_ = [r.name for r in results if r.verdict is Verdict.INCONCLUSIVE]
-    if refuted or false_claims:
+    unchecked = unchecked_keys(certificate, rebuilt, results) if entry.closed else []
+    if refuted or false_claims or unchecked:
         parts = []
+        if unchecked:
+            parts.append(f"key(s) that verify does not re-derive: {', '.join(unchecked)}")
         if refuted:
             parts.append(f"condition(s) refuted: {', '.join(refuted)}")
         if false_claims:

@@ -19,7 +19,9 @@ __all__ = [
     "GraphError",
     "MatrixValidationError",
     "CertificateError",
+    "UntrustedCertificateError",
     "DigestMismatchError",
+    "DuplicateKeyError",
     "SolverError",
     "InfeasibleError",
 ]
@@ -99,8 +101,21 @@ class CertificateError(ToolboxError, ValueError):
     """A certificate file is malformed; the message names the field."""
 
 
-class DigestMismatchError(CertificateError):
+class UntrustedCertificateError(CertificateError):
+    """A certificate file is JSON, but not one any design wrote: it fails the closed schema, repeats a key
+    or its digest does not match. ``verify`` answers REFUTED (exit code 1), not a read error."""
+
+
+class DigestMismatchError(UntrustedCertificateError):
     """The stored digest does not match the certificate's canonical content."""
+
+
+class DuplicateKeyError(UntrustedCertificateError):
+    """A JSON object of the certificate repeats a key.
+
+    The digest is computed on the parsed object, in which the last value wins; a reader that keeps the
+    first would see another certificate under the same digest, so the file is refused.
+    """
 
 
 class SolverError(ToolboxError, RuntimeError):

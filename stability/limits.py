@@ -27,7 +27,7 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any, Iterator, Mapping
 
-from stability.errors import LimitError, SpecError
+from stability.errors import DuplicateKeyError, LimitError, SpecError
 
 __all__ = ["Limits", "DEFAULT_LIMITS", "FLAGS", "current", "using", "check_size", "read_text", "parse_json",
            "parse_toml", "check_tree"]
@@ -245,8 +245,8 @@ def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict:
     out: dict = {}
     for key, value in pairs:
         if key in out:
-            raise SpecError(f"key {key!r}", "duplicate key in a JSON object (a reader that keeps the first "
-                                             "would see another document)")
+            raise DuplicateKeyError(f"duplicate key {key!r} in a JSON object (a reader that keeps the first "
+                                    "would see another document than the digest covers)")
         out[key] = value
     return out
 
@@ -277,6 +277,8 @@ def parse_json(text: str, *, what: str) -> Any:
     ------
     SpecError
         ``what: not valid JSON (...)``, ``what: nesting too deep``, or the offending path.
+    DuplicateKeyError
+        An object repeats a key.
 
     Examples
     --------
@@ -285,13 +287,15 @@ def parse_json(text: str, *, what: str) -> Any:
     >>> parse_json('{"a": 1, "a": 2}', what="certificate")
     Traceback (most recent call last):
     ...
-    stability.errors.SpecError: certificate: key 'a': duplicate key in a JSON object (a reader that keeps the first would see another document)
+    stability.errors.DuplicateKeyError: certificate: duplicate key 'a' in a JSON object (a reader that keeps the first would see another document than the digest covers)
     """
     try:
         document = json.loads(text, object_pairs_hook=_no_duplicates, parse_int=_parse_int,
                               parse_float=_parse_float, parse_constant=_reject_constant)
     except RecursionError:
         raise _exceeded(what, "nesting depth", "over 900", "max_depth") from None
+    except DuplicateKeyError as exc:
+        raise DuplicateKeyError(f"{what}: {exc}") from None
     except SpecError as exc:
         raise exc.renamed(f"{what}: {exc.field}") from None
     except (json.JSONDecodeError, ValueError) as exc:

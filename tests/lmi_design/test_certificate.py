@@ -46,7 +46,7 @@ def test_round_trip_is_exact(tmp_path, certificate: Certificate) -> None:
 def test_all_fields_present_and_schema_valid(certificate: Certificate) -> None:
     content = certificate.to_dict()
     assert set(certificate_schema()["required"]) == set(content)
-    assert content["schema"] == "netcontrol-certificate/1.0"
+    assert content["schema"] == "netcontrol-certificate/2.0"
     assert content["verification"]["verdict"] == "VERIFIED"
 
 
