@@ -9,7 +9,7 @@ from stability._checks import finite_number, prefixed
 from stability.errors import SpecError
 
 __all__ = ["check_keys", "largest_accepted", "prefixed", "matches", "is_number", "MATCH_TOLERANCE", "fixed_grid",
-           "STEP_TOLERANCE"]
+           "STEP_TOLERANCE", "same_json", "section_claims"]
 
 T = TypeVar("T")
 
@@ -86,6 +86,41 @@ def matches(stored: Any, recomputed: Any) -> bool:
     if isinstance(recomputed, float) and not isinstance(recomputed, bool):
         return is_number(stored) and math.isclose(stored, recomputed, rel_tol=MATCH_TOLERANCE, abs_tol=1e-12)
     return type(stored) is type(recomputed) and stored == recomputed
+
+
+def same_json(stored: Any, recomputed: Any) -> bool:
+    """Equal as JSON documents, types included: ``1`` is not ``1.0``, ``True`` is not ``1``, key sets equal.
+
+    Examples
+    --------
+    >>> same_json({"a": [1.0, "x"]}, {"a": [1.0, "x"]}), same_json({"a": 1}, {"a": 1.0}), same_json([True], [1])
+    (True, False, False)
+    """
+    if isinstance(recomputed, Mapping):
+        return isinstance(stored, Mapping) and set(stored) == set(recomputed) and all(
+            same_json(stored[k], v) for k, v in recomputed.items())
+    if isinstance(recomputed, (list, tuple)):
+        return isinstance(stored, (list, tuple)) and len(stored) == len(recomputed) and all(
+            same_json(s, r) for s, r in zip(stored, recomputed))
+    return type(stored) is type(recomputed) and stored == recomputed
+
+
+def section_claims(certificate: Any, problem: Any, assumptions: Any) -> list:
+    """The claims ``problem`` and ``assumptions``: the stored sections equal, as JSON, the ones the design
+    writes for the spec rebuilt from the stored problem (``spec.to_dict()`` and its assumptions).
+
+    A key the spec does not read, a retyped number or an edited assumption therefore refutes the
+    certificate (:func:`lmi_design.verify.unchecked_keys` requires both claims).
+    """
+    from lmi_design.registry import Claim
+
+    return [
+        Claim("problem", "stored problem", "the spec's canonical problem", same_json(certificate.problem, problem),
+              "the stored problem is exactly what the design writes for the spec it describes"),
+        Claim("assumptions", "stored assumptions", "the design's assumptions for this problem",
+              same_json(certificate.assumptions, assumptions),
+              "the stored assumptions are exactly those the design states for this problem"),
+    ]
 
 
 #: ``t_end/dt`` must be an integer to this (float division of decimal inputs).
