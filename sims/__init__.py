@@ -24,6 +24,11 @@ from sims.history import DelayHistory
 from sims.metrics import decay_rate_estimate, iae, itae, mae, rmse, segment_norm, settling_time
 from sims.plots import plot_norm
 from sims.record import atomic_write, json_ready, write_run
+from sims.wu2025_faetc import FaetcGains, FaetcLaw
+from sims.wu2025_law import ProposedLaw
+from sims.wu2025_loop import AttitudeRun, SchemeRun, default_rules, simulate_attitude
+from sims.wu2025_metrics import attitude_metrics, untf_consensus_offset
+from sims.wu2025_triggering import RelativeThreshold, SelfTriggered, TimeTriggered
 from sims.xiong2025_loop import ConsensusRun, ConsensusSetting, simulate_consensus
 from sims.xiong2025_metrics import consensus_metrics
 
