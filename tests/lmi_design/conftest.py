@@ -35,3 +35,4 @@ def zhou2025_laplacian() -> tuple[np.ndarray, np.ndarray]:
 def zhou2025_network() -> Network:
     """The paper's 8-follower / 3-leader graph."""
     return paper_network()
+
