@@ -7,6 +7,7 @@ import sys
 import pytest
 
 from lmi_design.cli import main
+from lmi_design.registry import design_names, get_design
 
 
 def run(args, capsys):
@@ -18,6 +19,15 @@ def run(args, capsys):
 def test_list_and_example(capsys) -> None:
     code, out, _ = run(["list"], capsys)
     assert code == 0 and "delay-stability" in out
+    names = design_names()
+    lines = out.splitlines()
+    assert len(lines) == len(names)
+    # One design a line; the name column is the longest name and two spaces, so no name runs into its
+    # summary (it read "attitude-selftriggeredfixed-time" with a 20-character column).
+    width = max(map(len, names)) + 2
+    for line, name in zip(lines, names):
+        assert line.startswith(name) and line[len(name):width].strip() == ""
+        assert line[width:] == get_design(name).summary
     code, out, _ = run(["example", "delay-stability"], capsys)
     assert code == 0 and "[system]" in out and "Ad" in out
 
@@ -82,12 +92,13 @@ def test_infeasible_exits_1_without_file(tmp_path, capsys) -> None:
 
 
 def test_verify_bad_files(tmp_path, capsys) -> None:
+    # JSON that no design wrote is refuted (exit 1); a file that cannot be read is bad input (exit 2).
     bad = tmp_path / "bad.json"
     bad.write_text("[]")
-    code, _, err = run(["verify", str(bad)], capsys)
-    assert code == 2 and "expected a JSON object" in err
+    code, out, _ = run(["verify", str(bad)], capsys)
+    assert code == 1 and out.startswith("REFUTED") and "expected a JSON object" in out
     code, _, err = run(["verify", str(tmp_path / "missing.json")], capsys)
-    assert code == 2
+    assert code == 2 and "missing.json" in err and "cannot be read" in err
 
 
 def test_verify_tampered_digest_exits_1(tmp_path, capsys) -> None:
