@@ -1,0 +1,288 @@
+"""The reliability probes of issue 19, run as a user would: exit code, wall time and peak memory per case.
+
+Each case of shared/probes/reliability.md (F1 … F20, N1) is built in a scratch folder and run as a
+``design-gains`` subprocess; the table gives the exit code, the wall time, the child's peak RSS and
+the first line of its error output. ``--tree DIR`` runs another source tree of the toolbox (e.g. a
+``git worktree`` of an older commit, imported first through ``PYTHONPATH``), so that before and
+after are measured side by side on one machine::
+
+    git worktree add /tmp/before 37e178c
+    python benchmarks/input_probes.py --tree /tmp/before > before.md
+    python benchmarks/input_probes.py > after.md
+
+Usage: ``python benchmarks/input_probes.py [--tree DIR] [--only F1,F3] [--timeout 120]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+_DESIGNS = ("delay-stability", "consensus-asde", "attitude-selftriggered", "formation-uav-ugv",
+            "bipartite-switching", "containment-delay")
+_JENSEN = '[system]\nA = [[-2.0, 0.0], [0.0, -0.9]]\nAd = [[-1.0, 0.0], [-1.0, -1.0]]\nh = 1.0\n[lkf]\ninequality = "jensen"\n'
+
+
+class Runner:
+    """Runs ``design-gains`` (or Python snippets) against one tree and records a row per case."""
+
+    def __init__(self, tree: Path | None, work: Path, timeout: float, memory_cap: int | None) -> None:
+        self.env = dict(os.environ)
+        if tree is not None:
+            self.env["PYTHONPATH"] = str(tree) + os.pathsep + self.env.get("PYTHONPATH", "")
+        self.work, self.timeout, self.cap = work, timeout, memory_cap
+        self.rows: list[tuple[str, str, int | str, float, float, str]] = []
+
+    def _spawn(self, argv: list[str], *, stdin: bytes | None = None, interrupt_after: float | None = None,
+               umask: int | None = None) -> tuple[int | str, float, str, str]:
+        def limit() -> None:
+            if self.cap is not None:
+                import resource
+
+                resource.setrlimit(resource.RLIMIT_AS, (self.cap, self.cap))
+            if umask is not None:
+                os.umask(umask)
+
+        start = time.perf_counter()
+        process = subprocess.Popen(argv, env=self.env, cwd=self.work, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                   stderr=subprocess.PIPE, preexec_fn=limit)
+        try:
+            if interrupt_after is not None:
+                time.sleep(interrupt_after)
+                process.send_signal(signal.SIGINT)
+            out, err = process.communicate(stdin, timeout=self.timeout)
+            code: int | str = process.returncode
+        except subprocess.TimeoutExpired:
+            process.kill()
+            out, err = process.communicate()
+            code = "timeout"
+        wall = time.perf_counter() - start
+        return code, wall, out.decode("utf-8", "replace"), err.decode("utf-8", "replace")
+
+    def gains(self, *args: str, **options) -> tuple[int | str, float, float, str, str]:
+        """``design-gains ARGS`` in a fresh interpreter, which reports its own peak RSS on exit (0 if it died)."""
+        wrapper = ("import resource, runpy, sys; sys.argv = ['design-gains'] + sys.argv[1:]\n"
+                   "from lmi_design.cli import main\n"
+                   "try:\n    code = main()\nexcept SystemExit as e:\n    code = e.code\n"
+                   "sys.stderr.write('\\n@@rss %d\\n' % resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+                   "sys.exit(code if isinstance(code, int) else 1)\n")
+        code, wall, out, err = self._spawn([sys.executable, "-c", wrapper, *args], **options)
+        rss = 0.0
+        if "@@rss" in err:
+            rss = int(err.rsplit("@@rss", 1)[1].split()[0]) / 1024
+            err = err.rsplit("\n@@rss", 1)[0]
+        return code, wall, rss, out, err
+
+    def python(self, code: str) -> None:
+        subprocess.run([sys.executable, "-c", code], env=self.env, cwd=self.work, check=True, capture_output=True)
+
+    def record(self, case: str, what: str, result: tuple) -> None:
+        code, wall, rss, out, err = result
+        text = (err.strip() or out.strip()).splitlines()
+        traceback = any(line.startswith("Traceback") for line in text)
+        first = next((line for line in reversed(text) if line.strip()), "") if traceback else (text[0] if text else "")
+        shown = ("TRACEBACK " if traceback else "") + first.strip()[:110]
+        self.rows.append((case, what, code, wall, rss, shown))
+        print(f"| {case} | {what} | {code} | {wall:.2f} | {rss:.0f} | {shown.replace('|', '/')} |", flush=True)
+
+
+def _forge(runner: Runner, source: Path, target: Path, edit: str) -> None:
+    """Load ``source``, apply ``edit`` (Python on ``c``), recompute the digest, write ``target``."""
+    runner.python(
+        "import json\nfrom lmi_design.certificate import compute_digest\n"
+        f"c = json.load(open({str(source)!r}))\n{edit}\n"
+        f"c['digest'] = compute_digest(c)\njson.dump(c, open({str(target)!r}, 'w'), indent=1)\n")
+
+
+def run_all(runner: Runner, only: set[str] | None) -> None:
+    w = runner.work
+    certs = w / "certs"
+    certs.mkdir(exist_ok=True)
+
+    def want(case: str) -> bool:
+        return only is None or case in only
+
+    for design in _DESIGNS:
+        runner.gains(design, "--quiet", "--out", str(certs / f"{design}.json"))
+    (w / "j.toml").write_text(_JENSEN)
+    runner.gains("delay-stability", "--config", str(w / "j.toml"), "--quiet", "--out", str(certs / "jensen.json"))
+    print("| case | input | exit | wall [s] | peak RSS [MB] | first line |\n|---|---|---|---|---|---|", flush=True)
+
+    if want("F1"):
+        edits = {"bounds": "c['bounds']['max_delay_claimed'] = 99.0",
+                 "gains": "c['gains']['K_extra'] = [[1.0e6, 0.0], [0.0, 1.0e6]]",
+                 "checks": "c['checks'].append({'name': 'robustness.max_delay', 'value': 99.0, 'verdict': 'VERIFIED',"
+                           " 'meaning': 'made-up, never checked'})"}
+        for design in _DESIGNS:
+            for where, edit in edits.items():
+                target = w / f"f1-{design}-{where}.json"
+                _forge(runner, certs / f"{design}.json", target, edit)
+                runner.record("F1", f"{design} +{where}", runner.gains("verify", str(target)))
+    if want("F2"):
+        for n in (64, 128):
+            target = w / f"spread{n}.json"
+            _forge(runner, certs / "jensen.json", target, (
+                f"n = {n}; E = 150\nI = [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]\n"
+                "A = [[-1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]\n"
+                "sc = [10.0 ** (-E + 2 * E * i // max(n - 1, 1)) for i in range(n)]\n"
+                "P = [[sc[i] * sc[j] * (1.0 + (2.0 ** -50 if i == j else 0.0)) for j in range(n)] for i in range(n)]\n"
+                "c['problem']['system'] = {'A': A, 'Ad': [I], 'h': [1.0]}\nc['decision'] = {'P': P, 'R1': I, 'S1': I}"))
+            runner.record("F2", f"P spread 1e±300, n = {n}", runner.gains("verify", str(target)))
+    if want("F3"):
+        for n in (200, 400):
+            target = w / f"bip{n}.json"
+            _forge(runner, certs / "bipartite-switching.json", target, (
+                f"n = {n}; L = 4\n"
+                "def topo(name):\n    e = []\n    for i in range(1, n + 1):\n        j = i % n + 1\n"
+                "        e += [[i, j, 1.0], [j, i, 1.0], [i, n + 1 + (i % L), 1.0]]\n"
+                "    return {'name': name, 'edges': e}\n"
+                "c['problem']['topologies'] = {'followers': n, 'leaders': L, 'topology': [topo('s1'), topo('s2')]}"))
+            runner.record("F3", f"forged bipartite, {n} followers", runner.gains("verify", str(target)))
+    if want("F4"):
+        target = w / "bignum.json"
+        _forge(runner, certs / "delay-stability.json", target, "c['bounds']['padding'] = [0.123456789] * 4_000_000")
+        runner.record("F4", "52 MB certificate (4M numbers)", runner.gains("verify", str(target)))
+    if want("F5"):
+        n = 300
+        matrix = [[(-1.0 if i == j else 0.0) for j in range(n)] for i in range(n)]
+        (w / "a300.toml").write_text(f"[system]\nA = {matrix}\nAd = {matrix}\nh = 1.0\n"
+                                     '[lkf]\ninequality = "bessel-legendre"\norder = 3\n')
+        runner.record("F5", "300x300 A", runner.gains("delay-stability", "--config", str(w / "a300.toml"),
+                                                      "--out", str(w / "a300.json"), "--quiet"))
+        example = runner.gains("example", "bipartite-switching")[3]
+        (w / "f1e9.toml").write_text(example.replace('topologies = "kang2025"', (
+            '[topologies]\nfollowers = 1000000000\nleaders = 4\n[[topologies.topology]]\nname = "s1"\n'
+            'edges = [[1, 2, 1.0], [2, 1000000001, 1.0]]'), 1))
+        runner.record("F5", "followers = 1e9", runner.gains("bipartite-switching", "--config", str(w / "f1e9.toml"),
+                                                            "--out", str(w / "f1e9.json"), "--quiet"))
+    if want("F6"):
+        for n in (10**6, 10**9):
+            (w / f"f6_{n}.toml").write_text(
+                '[campaign]\nname = "f6"\ndesign = "bipartite-switching"\nrun = "design"\n'
+                f'outputs = ["bounds.Tf_max"]\n\n[[grid]]\nkey = "parameters.dwell_time"\nrange = [6.0, 16.0, {n}]\n')
+            runner.record("F6", f"grid of {n:.0e} points, --limit 1",
+                          runner.gains("sweep", str(w / f"f6_{n}.toml"), "--out", str(w / f"f6-{n}"), "--workers", "1",
+                                       "--limit", "1", "--quiet"))
+    if want("F7"):
+        text = runner.gains("example", "delay-stability")[3]
+        (w / "f7.toml").write_bytes(text.encode() + b"# caf\xe9\n")
+        runner.record("F7", "config with byte 0xe9", runner.gains("delay-stability", "--config", str(w / "f7.toml"),
+                                                                  "--out", str(w / "f7.json"), "--quiet"))
+        raw = (certs / "delay-stability.json").read_bytes()
+        (w / "f7cert.json").write_bytes(raw.replace(b'"constant delays"', b'"constant delays\xff"', 1))
+        runner.record("F7", "certificate with byte 0xff", runner.gains("verify", str(w / "f7cert.json")))
+    if want("F8"):
+        text = runner.gains("example", "delay-stability")[3]
+        (w / "f8h.toml").write_text(text.replace("h = 4.0", "h = 1e308", 1))
+        runner.record("F8", "h = 1e308", runner.gains("delay-stability", "--config", str(w / "f8h.toml"), "--out",
+                                                      str(w / "f8h.json"), "--quiet"))
+        lines = [("A = [[-1e308, 0.0], [0.0, -0.9]]" if line.startswith("A = ") else line) for line in text.splitlines()]
+        (w / "f8a.toml").write_text("\n".join(lines) + "\n")
+        runner.record("F8", "A with -1e308", runner.gains("delay-stability", "--config", str(w / "f8a.toml"), "--out",
+                                                          str(w / "f8a.json"), "--quiet"))
+    if want("F9"):
+        text = runner.gains("example", "delay-stability")[3]
+        (w / "f9.toml").write_text(text.replace("h = 4.0", "h = 1" + "0" * 400, 1))
+        runner.record("F9", "h = 10^400 (integer)", runner.gains("delay-stability", "--config", str(w / "f9.toml"),
+                                                                 "--quiet", "--out", str(w / "f9.json")))
+        cert = (certs / "delay-stability.json").read_text()
+        index = cert.rindex("}")
+        (w / "f9int.json").write_text(cert[:index] + ', "x": ' + "9" * 5000 + "}\n")
+        runner.record("F9", "5000-digit integer in a certificate", runner.gains("verify", str(w / "f9int.json")))
+        (w / "f9deep.json").write_text(cert[:index] + ', "x": ' + "[" * 100000 + "]" * 100000 + "}\n")
+        runner.record("F9", "100000-deep JSON", runner.gains("verify", str(w / "f9deep.json")))
+        (w / "f9deep.toml").write_text(text + "x = " + "[" * 3000 + "]" * 3000 + "\n")
+        runner.record("F9", "3000-deep TOML", runner.gains("delay-stability", "--config", str(w / "f9deep.toml"),
+                                                           "--quiet", "--out", str(w / "f9d.json")))
+    if want("F10"):
+        (w / "f10dir").mkdir(exist_ok=True)
+        runner.record("F10", "--out a directory", runner.gains("delay-stability", "--quiet", "--out", str(w / "f10dir")))
+        runner.record("F10", "--out /proc/f10.json", runner.gains("delay-stability", "--quiet", "--out", "/proc/f10.json"))
+    if want("F11"):
+        text = runner.gains("example", "containment-delay")[3]
+        (w / "f11.toml").write_text(text.replace("x0 = [[6.0, 3.0],", "x0 = [[6.0, 3.0, 1.0],", 1))
+        runner.record("F11", "containment x0[0] of 3 numbers",
+                      runner.gains("containment-delay", "--config", str(w / "f11.toml"), "--out", str(w / "f11.json"),
+                                   "--quiet"))
+    if want("F12"):
+        cert = (certs / "delay-stability.json").read_text()
+        index = cert.index('"design"')
+        (w / "f12.json").write_text(cert[:index] + '"design": "bipartite-switching",\n  ' + cert[index:])
+        runner.record("F12", "duplicate \"design\" key", runner.gains("verify", str(w / "f12.json")))
+    if want("F13"):
+        text = runner.gains("example", "delay-stability")[3]
+        for bad in ("false", '"0"'):
+            lines = [(f"A = [[-2.0, {bad}], [0.0, -0.9]]" if line.startswith("A = ") else line)
+                     for line in text.splitlines()]
+            (w / "f13.toml").write_text("\n".join(lines) + "\n")
+            runner.record("F13", f"config A[0][1] = {bad}", runner.gains(
+                "delay-stability", "--config", str(w / "f13.toml"), "--out", str(w / "f13.json"), "--quiet"))
+        _forge(runner, certs / "delay-stability.json", w / "f13d.json", "c['problem']['system']['A'][0][1] = '0'")
+        runner.record("F13", "certificate A[0][1] = \"0\"", runner.gains("verify", str(w / "f13d.json")))
+    if want("F14"):
+        (w / "f14.toml").write_text('[campaign]\nname = "f14"\ndesign = "bipartite-switching"\nrun = "design"\n'
+                                    'outputs = ["bounds.Tf_maxx"]\n\n[[grid]]\nkey = "parameters.dwell_time"\n'
+                                    'values = [6.0]\n')
+        runner.record("F14", "outputs typo bounds.Tf_maxx", runner.gains(
+            "sweep", str(w / "f14.toml"), "--out", str(w / "f14-out"), "--workers", "1", "--quiet"))
+    if want("F16"):
+        (w / "f16.toml").write_text('[campaign]\nname = "f16"\ndesign = "bipartite-switching"\nrun = "design"\n'
+                                    'outputs = ["bounds.Tf_max"]\n\n[[grid]]\nkey = "parameters.dwell_time"\n'
+                                    'values = [nan]\n')
+        runner.record("F16", "nan in a grid", runner.gains(
+            "sweep", str(w / "f16.toml"), "--out", str(w / "f16-out"), "--workers", "1", "--quiet"))
+    if want("F17"):
+        example = runner.gains("example", "bipartite-switching")[3]
+        (w / "f17.toml").write_text(example.replace('topologies = "kang2025"', (
+            '[topologies]\nfollowers = 2\nleaders = 1\n[[topologies.topology]]\nname = "s1"\n'
+            'edges = [[1, 2, 1e308], [2, 1, 1e308], [1, 3, 1.0], [2, 3, 1.0]]'), 1))
+        runner.record("F17", "edge weight 1e308", runner.gains("bipartite-switching", "--config", str(w / "f17.toml"),
+                                                               "--out", str(w / "f17.json"), "--quiet"))
+    if want("F18"):
+        result = runner.gains("delay-stability", "--quiet", "--out", str(w / "f18.json"), umask=0o022)
+        mode = oct((w / "f18.json").stat().st_mode & 0o777) if (w / "f18.json").exists() else "-"
+        runner.record("F18", f"umask 022 → mode {mode}", result)
+    if want("F19"):
+        (w / "f19.toml").write_text(_JENSEN.replace("h = 1.0", "h = 7.0"))
+        result = runner.gains("delay-stability", "--config", str(w / "f19.toml"), "--max-delay", "--compare",
+                              "--out", str(w / "f19"), "--quiet", interrupt_after=4.0)
+        present = sorted(p.name for p in w.iterdir() if p.name.startswith(("f19", ".f19")) and p.suffix != ".toml")
+        runner.record("F19", f"--compare interrupted at 4 s → {present}", result)
+    if want("F20"):
+        runner.record("F20a", "Ctrl-C during containment design", runner.gains(
+            "containment-delay", "--quiet", "--out", str(w / "f20.json"), interrupt_after=4.0))
+        result = runner.gains("list")
+        line = next((x for x in result[3].splitlines() if "selftriggered" in x), "")
+        runner.record("F20b", f"list: {line[:60]!r}", result)
+        (w / "f20inf.toml").write_text('[campaign]\nname = "f20inf"\ndesign = "bipartite-switching"\nrun = "design"\n'
+                                       'outputs = ["bounds.Tf_max"]\n\n[[grid]]\nkey = "parameters.dwell_time"\n'
+                                       'values = [1.0]\n')
+        result = runner.gains("sweep", str(w / "f20inf.toml"), "--out", str(w / "f20inf-out"), "--workers", "1")
+        status = next((x.strip() for x in (result[3] + result[4]).splitlines() if "status" in x), "")
+        runner.record("F20c", f"infeasible point: {status[:50]}", result)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Parse the options, run the cases, print the table (Markdown) as they finish."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tree", type=Path, default=None, help="source tree to run (default: the installed one)")
+    parser.add_argument("--only", default=None, help="comma-separated cases, e.g. F1,F3")
+    parser.add_argument("--timeout", type=float, default=150.0, help="seconds per case")
+    parser.add_argument("--memory-cap-gb", type=float, default=8.0, help="address-space cap per case")
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory(prefix="probes-") as folder:
+        runner = Runner(args.tree, Path(folder), args.timeout, int(args.memory_cap_gb * 2**30))
+        run_all(runner, set(args.only.split(",")) if args.only else None)
+    json.dump([list(r) for r in runner.rows], sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
