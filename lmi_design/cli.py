@@ -189,6 +189,10 @@ def build_parser() -> argparse.ArgumentParser:
             sub.add_argument("--dwell-time", type=float, metavar="T", help="dwell time T_c [s] (default: the config's)")
             sub.add_argument("--plot-dwell", metavar="DIR", help="write DIR/dwell_time.png (T_f vs T_c, several chi)")
         _add_limit_flags(sub)
+    # Also after the command, where a user adds it on reading "run with --debug"; SUPPRESS keeps a
+    # subcommand's default from overwriting a --debug given before the command.
+    for sub in commands.choices.values():
+        sub.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     return parser
 
 

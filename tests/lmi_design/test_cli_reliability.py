@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import stat
+import subprocess
+import sys
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -398,6 +401,8 @@ def test_f20a_unexpected_errors_are_one_line(certificate, capsys, monkeypatch, e
         assert "--max-depth" in line
     with pytest.raises(type(error)):
         main(["--debug", "verify", str(certificate)])
+    with pytest.raises(type(error)):  # also after the command, where one adds it on reading the hint
+        main(["verify", str(certificate), "--debug"])
     capsys.readouterr()
 
 
@@ -408,3 +413,25 @@ def test_f20a_a_long_internal_message_is_cut(certificate, capsys, monkeypatch) -
     monkeypatch.setattr(cli, "verify", fail)
     code, _, err = run(["verify", str(certificate)], capsys)
     assert code == 3 and len(one_line(err)) < 600 and err.rstrip().endswith("(run with --debug for the traceback)")
+
+
+def test_f20a_a_real_sigint_mid_compare(tmp_path) -> None:
+    # The signal itself, in a child process: interrupted once the search has begun (its first progress
+    # line), the command prints one line, exits 130 and leaves neither the folder nor a temporary one.
+    config = tmp_path / "small.toml"
+    config.write_text(SMALL)
+    out = tmp_path / "cmp"
+    child = subprocess.Popen([sys.executable, "-m", "lmi_design.cli", "delay-stability", "--config", str(config),
+                              "--max-delay", "--compare", "--out", str(out)],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        first = child.stderr.readline()
+        assert first.startswith("  … "), first
+        child.send_signal(signal.SIGINT)
+        _, rest = child.communicate(timeout=120)
+    finally:
+        child.kill()
+        child.wait()
+    lines = [line for line in rest.splitlines() if not line.startswith("  … ")]
+    assert child.returncode == 130 and lines == ["design-gains: interrupted"], rest
+    assert entries(tmp_path) == ["small.toml"]
