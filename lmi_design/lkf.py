@@ -24,6 +24,7 @@ matrix the solver saw.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from fractions import Fraction
 from typing import Literal, Sequence
@@ -32,6 +33,7 @@ import numpy as np
 
 from lmi_design._exact import as_rational, rational_identity, rational_matmul, rational_zeros
 from lmi_design.conditions import ConditionSet, MatrixCondition, Term, Variable
+from stability._checks import finite_number, real_array
 from stability.errors import DimensionError, SpecError
 
 __all__ = [
@@ -62,16 +64,28 @@ def _check_shape(field: str, array: np.ndarray, rows: int | None, cols: int | No
 
 
 def real_matrix(field: str, value: object, *, rows: int | None = None, cols: int | None = None) -> np.ndarray:
-    """A read-only finite float64 matrix from ``value``; errors name ``field`` (shared by the specs)."""
-    try:
-        array = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise SpecError(field, f"expected a real matrix, got {value!r}") from exc
-    if array.ndim == 1 and cols is not None and cols == 1:
-        array = array.reshape(-1, 1)
-    _check_shape(field, array, rows, cols)
-    if not np.all(np.isfinite(array)):
-        raise SpecError(field, "expected finite entries, found NaN or inf")
+    """A read-only finite float64 matrix from ``value``; errors name ``field`` and the entry (shared by the specs).
+
+    Read by :func:`stability._checks.real_array`: booleans, strings, ``null``, ragged rows and
+    non-finite numbers are refused with the entry named (``system.A[0][1]: expected a number, got
+    false``) instead of being coerced by numpy.  With ``cols == 1`` a flat list of numbers is read as
+    a column.
+
+    Examples
+    --------
+    >>> real_matrix("system.B", [1.0, 2.0], cols=1).tolist()
+    [[1.0], [2.0]]
+    >>> real_matrix("system.A", [[-2.0, "0"], [0.0, -0.9]])
+    Traceback (most recent call last):
+    ...
+    stability.errors.SpecError: system.A[0][1]: expected a number, got "0"
+    """
+    flat = (isinstance(value, np.ndarray) and value.ndim == 1) or (
+        isinstance(value, (list, tuple)) and len(value) > 0 and not isinstance(value[0], (list, tuple, np.ndarray)))
+    if flat and cols == 1:
+        array = real_array(value, field, (rows,)).reshape(-1, 1)
+    else:
+        array = real_array(value, field, (rows, cols))
     array.setflags(write=False)
     return array
 
@@ -174,6 +188,75 @@ class InputBound:
         )
 
 
+#: Bound of the scale rule of :class:`DelaySystem`: every product of the data that the LKF conditions
+#: form (``h``, ``1/h``, ``h·|a|``, ``|f|``) is at most this, so every entry of the factors of ``Φ``
+#: is at most its square, 1e100, and a product of two such entries (what an interior-point Schur
+#: complement or a Cholesky step forms) at most 1e200, far below float64's 1.8e308.
+LKF_SCALE = 1e50
+_SCALE = Fraction(10**50)
+
+
+def _largest_entry(matrix: np.ndarray) -> tuple[Fraction, tuple[int, ...]]:
+    """``(max |m_ij|, (i, j))`` exactly (entries may be exact rationals); ``(0, ())`` for an empty matrix."""
+    if matrix.size == 0:
+        return Fraction(0), ()
+    if matrix.dtype == object:
+        index = max(np.ndindex(matrix.shape), key=lambda ij: abs(Fraction(matrix[ij])))
+    else:
+        index = tuple(int(i) for i in np.unravel_index(int(np.argmax(np.abs(matrix))), matrix.shape))
+    return abs(Fraction(matrix[index])), index
+
+
+def _sci(value: Fraction) -> str:
+    """``value`` in ``%g`` form, also past float64's range (a product that would overflow is shown, not raised)."""
+    try:
+        return f"{float(value):g}"
+    except OverflowError:
+        exponent = math.log10(abs(value.numerator)) - math.log10(value.denominator)
+        whole = math.floor(exponent)
+        return f"{'-' if value < 0 else ''}{10 ** (exponent - whole):.6g}e+{whole}"
+
+
+def _check_scales(system: "DelaySystem") -> None:
+    """The scale rule of :class:`DelaySystem` (see its docstring); the error names the delay or the entry."""
+    for i, h in enumerate(system.delays):
+        if h > LKF_SCALE:
+            raise SpecError(f"system.h[{i}]", f"{h:g} is too large (the LKF forms h² and h·A; h ≤ {LKF_SCALE:g} keeps "
+                                              "its products finite in float64)")
+        if h < 1 / LKF_SCALE:
+            raise SpecError(f"system.h[{i}]", f"{h:g} is too small (the LKF forms 1/h; h ≥ {1 / LKF_SCALE:g} keeps "
+                                              "its products finite in float64)")
+    h_max = Fraction(max(system.delays))
+    # the rows of ẋ = e_ẋ ζ, which the double-integral term multiplies by h²
+    in_xdot = [("system.A", system.A0)] + [(f"system.Ad[{i}]", a) for i, a in enumerate(system.A_delayed)]
+    # the S-procedure's qᵀq terms, squares of these entries
+    squared = []
+    if system.uncertainty is not None:
+        unc = system.uncertainty
+        in_xdot.append(("uncertainty.E", unc.E))
+        squared += [("uncertainty.F0", unc.F0)] + [(f"uncertainty.F_delayed[{i}]", f)
+                                                   for i, f in enumerate(unc.F_delayed)]
+    if system.input_bound is not None:
+        bound = system.input_bound
+        in_xdot.append(("input.Bw", bound.Bw))
+        squared += [("input.G0", bound.G0)] + [(f"input.G_delayed[{i}]", g) for i, g in enumerate(bound.G_delayed)]
+    if system.disturbance is not None:
+        in_xdot.append(("disturbance.Bd", system.disturbance))
+    for field, matrix in in_xdot:
+        largest, index = _largest_entry(matrix)
+        if h_max * largest > _SCALE:
+            raise SpecError(field + "".join(f"[{k}]" for k in index),
+                            f"{_sci(largest)} in magnitude is too large for the delay h = {float(h_max):g} (the LKF forms "
+                            f"h·|a| = {_sci(h_max * largest)}, which must stay ≤ {LKF_SCALE:g} for its products "
+                            "to be finite in float64)")
+    for field, matrix in squared:
+        largest, index = _largest_entry(matrix)
+        if largest > _SCALE:
+            raise SpecError(field + "".join(f"[{k}]" for k in index),
+                            f"{_sci(largest)} in magnitude is too large (the S-procedure squares it; |f| ≤ {LKF_SCALE:g} "
+                            "keeps its products finite in float64)")
+
+
 @dataclass(frozen=True)
 class DelaySystem:
     """A linear system with constant delays, eq. (1) of the derivation.
@@ -193,11 +276,35 @@ class DelaySystem:
         ``V̇ + 2αV ≤ γ‖d‖²`` (α from :class:`LKFChoice`, γ a decision variable), i.e. an ultimate bound
         ``V ≤ γ sup‖d‖² / (2α)`` instead of asymptotic stability.
 
+    Raises
+    ------
+    SpecError
+        Naming the field and entry: a non-number (``system.A[0][1]: expected a number, got false``),
+        a delay that is not a finite number > 0, or a breach of the scale rule.
+    DimensionError
+        Shapes that do not fit together.
+
+    Notes
+    -----
+    **Scale rule.**  The conditions multiply the data: the double-integral term carries
+    ``h_i² ẋᵀRẋ`` (products ``h²·a·a'`` of the entries of ``A_0``, ``A_i``, ``E``, ``B_w``, ``B_d``),
+    the Legendre terms carry ``1/h_i``, the S-procedure squares the entries of ``F`` and ``G``.
+    Each of ``h_i``, ``1/h_i``, ``h_max·|a|`` for every entry ``a`` of a matrix of ``ẋ`` and ``|f|``
+    for every entry of ``F_0, F_i, G_0, G_i`` must be at most :data:`LKF_SCALE` (1e50).  Then every
+    entry of the factors of ``Φ`` is at most 1e100 and a product of two of them (an interior-point
+    Schur complement, a Cholesky step) at most 1e200, far below float64's 1.8e308: a delay of
+    ``1e308`` or an entry of ``-1e308`` is refused here, naming it, instead of overflowing inside the
+    solver.  Physical data (delays from 1e-9 s to 1e9 s, rates up to 1e30/s) are far inside.
+
     Examples
     --------
     >>> sys = DelaySystem([[-2, 0], [0, -0.9]], [[[-1, 0], [-1, -1]]], [1.0])
     >>> sys.n, sys.n_delays
     (2, 1)
+    >>> DelaySystem([[-2, 0], [0, -0.9]], [[[-1, 0], [-1, -1]]], [1e308])
+    Traceback (most recent call last):
+    ...
+    stability.errors.SpecError: system.h[0]: 1e+308 is too large (the LKF forms h² and h·A; h ≤ 1e+50 keeps its products finite in float64)
     """
 
     A0: np.ndarray
@@ -217,15 +324,15 @@ class DelaySystem:
         if not delayed:
             raise SpecError("system.Ad", "expected at least one delayed matrix, got none")
         object.__setattr__(self, "A_delayed", delayed)
-        try:
-            delays = tuple(float(h) for h in np.atleast_1d(np.asarray(self.delays, dtype=np.float64)))
-        except (TypeError, ValueError) as exc:
-            raise SpecError("system.h", f"expected positive numbers, got {self.delays!r}") from exc
+        raw = self.delays
+        if isinstance(raw, np.ndarray):
+            raw = np.atleast_1d(raw).tolist()
+        elif not isinstance(raw, (list, tuple)):
+            raw = [raw]
+        # finite_number, not float(): True or "1" is a bug in the input, not a delay of 1
+        delays = tuple(finite_number(h, f"system.h[{i}]", low=0.0) for i, h in enumerate(raw))
         if len(delays) != len(delayed):
             raise DimensionError("system.h", f"expected {len(delayed)} delays (one per Ad), got {len(delays)}")
-        for i, h in enumerate(delays):
-            if not (np.isfinite(h) and h > 0):
-                raise SpecError(f"system.h[{i}]", f"expected a finite delay > 0, got {h!r}")
         object.__setattr__(self, "delays", delays)
         if self.uncertainty is not None:
             unc = self.uncertainty
@@ -247,6 +354,7 @@ class DelaySystem:
                 raise DimensionError("input.G_delayed", f"expected {len(delayed)} matrices, got {len(bound.G_delayed)}")
         if self.disturbance is not None:
             object.__setattr__(self, "disturbance", system_matrix("disturbance.Bd", self.disturbance, rows=n))
+        _check_scales(self)
 
     @property
     def n(self) -> int:

@@ -25,6 +25,7 @@ from lmi_design.designs._common import check_keys, largest_accepted
 from lmi_design.lkf import DelaySystem, InputBound, LKFChoice, NormBoundedUncertainty, build_lkf_conditions
 from lmi_design.registry import Claim, DesignEntry, Rebuilt
 from lmi_design.solve import DEFAULT_SOLVER, SOLVERS, solve_conditions
+from stability._checks import real_array
 from stability.errors import InfeasibleError, SpecError
 
 __all__ = [
@@ -54,13 +55,19 @@ _SECTIONS = {
 }
 
 
-def _matrix_list(value: Any, field: str) -> list:
-    array = np.asarray(value, dtype=object)
-    if array.ndim == 2:
-        return [value]
-    if array.ndim == 3:
-        return list(value)
-    raise SpecError(field, f"expected a matrix or a list of matrices, got {value!r}")
+def _matrix_list(value: Any, field: str, rows: int | None, cols: int | None, *, empty: bool = False) -> list:
+    """One matrix or a list of matrices of ``rows × cols`` (strict, :func:`~stability._checks.real_array`).
+
+    The count of matrices (one per delay) is bounded by ``max_states``: each delay adds at least a
+    block of ``n`` states to the functional's ``ζ``.
+    """
+    if isinstance(value, (list, tuple)) and not value and empty:
+        return []  # a certificate writes F_delayed = [] for "zeros"
+    nested = isinstance(value, (list, tuple)) and bool(value) and isinstance(value[0], (list, tuple)) and \
+        bool(value[0]) and isinstance(value[0][0], (list, tuple))
+    if nested:
+        return list(real_array(value, field, (None, rows, cols), limit=("max_states", "delays")))
+    return [real_array(value, field, (rows, cols))]
 
 
 @dataclass(frozen=True)
@@ -100,7 +107,11 @@ class DelayStabilitySpec:
         for key in ("A", "Ad", "h"):
             if key not in system_cfg:
                 raise SpecError(f"system.{key}", "missing")
-        A_delayed = _matrix_list(system_cfg["Ad"], "system.Ad")
+        # Sizes first (max_states), before anything that grows with them: the LKF's matrices grow
+        # like (n·delays·order)², a 300×300 A asked numpy for 8.5 TiB.
+        A = real_array(system_cfg["A"], "system.A", (None, None), square=True, limit=("max_states", "states"))
+        n = A.shape[0]
+        A_delayed = _matrix_list(system_cfg["Ad"], "system.Ad", n, n)
         h = system_cfg["h"]
         delays = [h] if not isinstance(h, (list, tuple)) else list(h)
         for i, value in enumerate(delays):
@@ -113,15 +124,26 @@ class DelayStabilitySpec:
             for key in ("E", "F0"):
                 if key not in u:
                     raise SpecError(f"uncertainty.{key}", "missing")
-            uncertainty = NormBoundedUncertainty(u["E"], u["F0"], tuple(u.get("F_delayed", ())))
+            E = real_array(u["E"], "uncertainty.E", (n, None), limit=("max_states", "uncertainty channels"))
+            F0 = real_array(u["F0"], "uncertainty.F0", (E.shape[1], n))
+            uncertainty = NormBoundedUncertainty(E, F0, tuple(_matrix_list(u.get("F_delayed", []), "uncertainty.F_delayed",
+                                                                           E.shape[1], n, empty=True)))
         input_bound = None
         if "input" in config:
             w = config["input"]
             for key in ("Bw", "G0"):
                 if key not in w:
                     raise SpecError(f"input.{key}", "missing")
-            input_bound = InputBound(w["Bw"], w["G0"], tuple(w.get("G_delayed", ())))
-        system = DelaySystem(system_cfg["A"], tuple(A_delayed), tuple(delays), uncertainty, input_bound)
+            Bw = real_array(w["Bw"], "input.Bw", (n, None), limit=("max_states", "inputs"))
+            G0 = real_array(w["G0"], "input.G0", (None, n), limit=("max_states", "bound rows"))
+            input_bound = InputBound(Bw, G0, tuple(_matrix_list(w.get("G_delayed", []), "input.G_delayed",
+                                                                G0.shape[0], n, empty=True)))
+        try:
+            system = DelaySystem(A, tuple(A_delayed), tuple(delays), uncertainty, input_bound)
+        except SpecError as exc:  # DelaySystem names delays h[i]; a scalar h is the config's system.h
+            if exc.field == "system.h[0]" and not isinstance(h, (list, tuple)):
+                raise exc.renamed("system.h") from None
+            raise
         lkf_cfg = config.get("lkf", {"inequality": "bessel-legendre", "order": 2})
         if "inequality" not in lkf_cfg:
             raise SpecError("lkf.inequality", "missing")

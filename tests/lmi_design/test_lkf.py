@@ -143,7 +143,7 @@ def test_uncertainty_reduces_the_certified_delay() -> None:
         ({"A0": np.eye(2), "A_delayed": (np.eye(3),), "delays": (1.0,)}, "system.Ad[0]"),
         ({"A0": np.eye(2), "A_delayed": (np.eye(2),), "delays": (-1.0,)}, "system.h[0]"),
         ({"A0": np.eye(2), "A_delayed": (np.eye(2),), "delays": (1.0, 2.0)}, "system.h"),
-        ({"A0": [[np.nan, 0], [0, 1]], "A_delayed": (np.eye(2),), "delays": (1.0,)}, "system.A"),
+        ({"A0": [[np.nan, 0], [0, 1]], "A_delayed": (np.eye(2),), "delays": (1.0,)}, "system.A[0][0]"),  # the entry (issue 19)
     ],
 )
 def test_bad_system_names_the_field(kwargs: dict, field: str) -> None:
