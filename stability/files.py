@@ -13,6 +13,7 @@ user asked for.
 
 from __future__ import annotations
 
+import errno
 import os
 import shutil
 import tempfile
@@ -90,6 +91,19 @@ def atomic_write(path: str | os.PathLike, write: Callable[[Path], object]) -> Pa
     return target
 
 
+def _check_replaceable(entry: Path, destination: Path) -> None:
+    """Raise the error ``os.replace(entry, destination)`` would raise for what is in the way, if anything."""
+    if not (destination.exists() or destination.is_symlink()):
+        return
+    if destination.is_dir() and not destination.is_symlink():
+        if not entry.is_dir():
+            raise IsADirectoryError(errno.EISDIR, "a folder is in the way of a file built", str(destination))
+        if any(destination.iterdir()):
+            raise OSError(errno.ENOTEMPTY, "a non-empty folder is in the way of a folder built", str(destination))
+    elif entry.is_dir():
+        raise NotADirectoryError(errno.ENOTDIR, "a file is in the way of a folder built", str(destination))
+
+
 @contextmanager
 def atomic_folder(path: str | os.PathLike) -> Iterator[Path]:
     """Build the folder ``path`` whole or not at all: yield a temporary folder beside it, rename at the end.
@@ -98,8 +112,8 @@ def atomic_folder(path: str | os.PathLike) -> Iterator[Path]:
     same file system). When the block ends without an error the folder becomes ``path`` in one
     rename. If ``path`` is already a folder (a second run into the same ``--out``), its other files
     are kept: each entry built replaces the one of the same name, by a rename, only after all of
-    them were built. On any error (Ctrl-C included) the temporary folder is removed and ``path``
-    is left as it was.
+    them were built and none of the renames is found blocked (a folder where a file goes). On any
+    error (Ctrl-C included) the temporary folder is removed and ``path`` is left as it was.
 
     The folder gets mode ``0o777 & ~umask``, as ``mkdir`` would give it.
 
@@ -108,7 +122,8 @@ def atomic_folder(path: str | os.PathLike) -> Iterator[Path]:
     NotADirectoryError
         ``path`` exists and is not a folder (checked before the block runs).
     OSError
-        A subfolder built in the block has a non-empty namesake in an existing ``path``.
+        An entry of an existing ``path`` is in the way of one built (a folder where a file goes, a
+        non-empty folder where a folder goes); then nothing of ``path`` has changed.
 
     Examples
     --------
@@ -121,14 +136,17 @@ def atomic_folder(path: str | os.PathLike) -> Iterator[Path]:
     """
     target = Path(path)
     if target.exists() and not target.is_dir():
-        raise NotADirectoryError(f"{target}: exists and is not a folder")
+        raise NotADirectoryError(errno.ENOTDIR, "exists and is not a folder", str(target))
     target.parent.mkdir(parents=True, exist_ok=True)
     building = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent))
     try:
         yield building
         os.chmod(building, 0o777 & ~current_umask())
         if target.is_dir():
-            for entry in sorted(building.iterdir()):
+            built = sorted(building.iterdir())
+            for entry in built:  # every foreseeable refusal before the first entry moves
+                _check_replaceable(entry, target / entry.name)
+            for entry in built:
                 os.replace(entry, target / entry.name)
             building.rmdir()
         else:

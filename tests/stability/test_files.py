@@ -133,3 +133,30 @@ def test_atomic_folder_refuses_a_file(tmp_path) -> None:
         with atomic_folder(tmp_path / "compare"):
             pass
     assert sorted(p.name for p in tmp_path.iterdir()) == ["compare"]
+
+
+@pytest.mark.parametrize("blocker", ["folder-for-a-file", "file-for-a-folder", "full-folder-for-a-folder"])
+def test_atomic_folder_into_an_existing_folder_changes_nothing_when_blocked(tmp_path, blocker: str) -> None:
+    # The renames into an existing folder are checked before the first one: a blocked third entry
+    # must not leave the first two replaced (half of a --compare folder new, half old).
+    target = tmp_path / "compare"
+    target.mkdir()
+    (target / "a.json").write_text("old a")
+    if blocker == "folder-for-a-file":
+        (target / "c.json").mkdir()
+    elif blocker == "file-for-a-folder":
+        (target / "c.json").write_text("a file")
+    else:
+        (target / "c.json").mkdir()
+        (target / "c.json" / "x").write_text("x")
+    with pytest.raises(OSError) as caught:
+        with atomic_folder(target) as building:
+            (building / "a.json").write_text("new a")
+            (building / "b.json").write_text("new b")
+            if blocker == "folder-for-a-file":
+                (building / "c.json").write_text("new c")
+            else:
+                (building / "c.json").mkdir()
+    assert caught.value.filename == str(target / "c.json")
+    assert (target / "a.json").read_text() == "old a" and not (target / "b.json").exists()
+    assert leftovers(tmp_path) == []
