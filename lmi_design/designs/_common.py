@@ -1,15 +1,18 @@
-"""Pieces shared by the design modules: config-key checks and the largest-accepted-value search."""
+"""Pieces shared by the design modules: config-key checks, the largest-accepted-value search, the
+comparisons of stored and recomputed values, and the upward rounding of stated bounds."""
 
 from __future__ import annotations
 
 import math
+from decimal import ROUND_CEILING, Decimal, localcontext
+from fractions import Fraction
 from typing import Any, Callable, Mapping, TypeVar
 
 from stability._checks import finite_number, prefixed
 from stability.errors import SpecError
 
 __all__ = ["check_keys", "largest_accepted", "prefixed", "matches", "is_number", "MATCH_TOLERANCE", "fixed_grid",
-           "STEP_TOLERANCE", "same_json", "section_claims"]
+           "STEP_TOLERANCE", "same_json", "section_claims", "round_up", "BOUND_DIGITS"]
 
 T = TypeVar("T")
 
@@ -121,6 +124,45 @@ def section_claims(certificate: Any, problem: Any, assumptions: Any) -> list:
               same_json(certificate.assumptions, assumptions),
               "the stored assumptions are exactly those the design states for this problem"),
     ]
+
+
+#: Significant digits of a bound stated by :func:`round_up`.
+BOUND_DIGITS = 6
+
+
+def round_up(value: Fraction, digits: int = BOUND_DIGITS, *, root: bool = False) -> float:
+    """The float64 of ``digits`` significant digits at or above ``value`` (``√value`` with ``root``), then up to an ulp.
+
+    Directed rounding of an exact rational: a stated upper bound computed with it is never below the
+    real number, and recomputing it gives the same float on every platform (exact rationals, decimal
+    arithmetic and the correctly rounded ``float(Fraction)``; no float operation decides the result),
+    so ``verify`` compares it exactly: one ulp less is refuted.
+
+    Examples
+    --------
+    >>> round_up(Fraction(1, 3)), round_up(Fraction(2), root=True), round_up(Fraction(9), root=True)
+    (0.333334, 1.41422, 3.0)
+    >>> round_up(Fraction(0))
+    0.0
+    """
+    if value < 0:
+        raise ValueError(f"expected a value ≥ 0, got {value}")
+    if value == 0:
+        return 0.0
+    with localcontext() as context:
+        context.prec, context.rounding = 60, ROUND_CEILING  # the quotient is ≥ value
+        decimal = Decimal(value.numerator) / Decimal(value.denominator)
+        if root:
+            decimal = decimal.sqrt()  # correctly rounded to 60 digits (half-even): the check below decides
+        quantum = Decimal(1).scaleb(decimal.adjusted() - (digits - 1))
+        out = float(decimal.quantize(quantum, rounding=ROUND_CEILING))
+
+    def below(x: float) -> bool:
+        return Fraction(x) ** 2 < value if root else Fraction(x) < value
+
+    while below(out):  # the 60-digit sqrt or the conversion to float fell short: step up to the next float
+        out = math.nextafter(out, math.inf)
+    return out
 
 
 #: ``t_end/dt`` must be an integer to this (float division of decimal inputs).
