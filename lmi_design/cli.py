@@ -540,6 +540,22 @@ def _say(message: str) -> None:
         pass
 
 
+def _interrupted(error: BaseException) -> bool:
+    """Whether ``error`` came out of a Ctrl-C.
+
+    A SIGINT that lands while C code runs can surface as another exception holding the
+    KeyboardInterrupt as its context (measured: ``SystemError: <function Fraction.numerator> returned a
+    result with an exception set`` in the middle of exact arithmetic), which is still an interruption.
+    """
+    seen: set[int] = set()
+    while error is not None and id(error) not in seen:
+        if isinstance(error, KeyboardInterrupt):
+            return True
+        seen.add(id(error))
+        error = error.__cause__ or error.__context__
+    return False
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``design-gains``; returns the exit code.
 
@@ -589,6 +605,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:
         if args is not None and args.debug:
             raise
+        if _interrupted(exc):
+            _say("interrupted")
+            return EXIT_INTERRUPTED
         _say(f"internal error: {type(exc).__name__}: {_one_line(exc)} (run with --debug for the traceback)")
         return EXIT_INTERNAL
 

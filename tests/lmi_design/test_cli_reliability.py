@@ -377,6 +377,20 @@ def test_f20a_ctrl_c_in_verify_and_simulate(certificate, tmp_path, capsys, monke
         main(["--debug", "verify", str(certificate)])
 
 
+def test_f20a_ctrl_c_seen_through_a_c_level_error(certificate, capsys, monkeypatch) -> None:
+    # A SIGINT inside C code surfaced as a SystemError holding the KeyboardInterrupt (seen mid exact
+    # arithmetic in containment-delay): still "interrupted", not an internal error.
+    def fail(certificate):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise SystemError("<function Fraction.numerator> returned a result with an exception set")
+
+    monkeypatch.setattr(cli, "verify", fail)
+    code, _, err = run(["verify", str(certificate)], capsys)
+    assert code == 130 and one_line(err) == "design-gains: interrupted"
+
+
 @pytest.mark.parametrize(
     ("error", "code", "words"),
     [
