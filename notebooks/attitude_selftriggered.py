@@ -161,7 +161,7 @@ right.legend(fontsize=7)
 show(figure, "shift_and_transform.png")
 
 # %% [markdown]
-# ## 3. The design: the theorem's hypotheses, and why `t_max` is null
+# ## 3. The design: the theorem's hypotheses, and why `t_max` is an estimate, not a bound
 #
 # Nothing is synthesised: the problem carries every gain. The design checks each hypothesis of the
 # theorem with its values: the graph (Assumption 1), structural balance, the leader inside its
@@ -169,10 +169,10 @@ show(figure, "shift_and_transform.png")
 # exponents, $T^* \le T$, ı below (11), the self-triggering gains and the saturation. It then writes
 # a certificate that is verified independently.
 #
-# The only number the certificate states is the self-triggered interval's upper bound
+# The only bound the certificate states is the self-triggered interval's upper bound
 # $(g + \bar g)/\digamma$. This holds for the rule (36) itself: $|\tanh| < 1$, and no Lyapunov step
-# enters. Lemma 1's $t_{\max}$ is computed and kept in a check marked `proved: false`, but
-# `bounds.t_max` is `null`. It is about $2.7\cdot10^4$ s: $Q_1 = \min\{2^c b_1, 2^c j_1, d\Lambda/2, d_{21}\} = 0.02$
+# enters. Lemma 1's $t_{\max}$ is computed and stated under `estimates` (numbers that are not
+# guarantees, each with its reason), never under `bounds`. It is about $2.7\cdot10^4$ s: $Q_1 = \min\{2^c b_1, 2^c j_1, d\Lambda/2, d_{21}\} = 0.02$
 # (from $d_{21}$), and $1 - c = 4/1001$ sits in the denominator. It is not a bound for this
 # controller, for four reasons: (a) step 1 drops a coupling term, (b) the gap bound (37) is not
 # guaranteed (§5 shows it failing), (c) $\Lambda$ is not printed, and (d) the residual set has an
@@ -190,13 +190,16 @@ for c in analysis.conditions:
 report = verify(certificate)
 print("\nverify:", report.verdict.value)
 print("bounds:", certificate.bounds)
+print("estimates:", {k: e["value"] for k, e in certificate.estimates.items()})
 lemma1 = analysis.lemma1
 print(f"Lemma 1 (unproved): Q1 = {lemma1['Q1']:.4g} (terms {dict((k, round(v, 4)) for k, v in lemma1['Q1_terms'].items())}),"
       f" Q2 = {lemma1['Q2']:.4g}, t_max = {lemma1['t_max_lemma1_unproved']:.1f} s, proved = {lemma1['proved']}")
 for reason in lemma1["reasons"]:
     print("  ", reason[:150] + ("…" if len(reason) > 150 else ""))
 assert analysis.certified and all(c.holds for c in analysis.conditions) and report.verdict.value == "VERIFIED"
-assert certificate.bounds["t_max"] is None and certificate.bounds["constraints_from"] is None
+assert set(certificate.bounds) == {"trigger_interval_max"}
+assert certificate.estimates["t_max"]["value"] == lemma1["t_max_lemma1_unproved"]
+assert certificate.estimates["constraints_from"]["value"] == gains.T_star
 assert certificate.bounds["trigger_interval_max"] >= (gains.g + gains.g_bar) / gains.Fv
 assert 2.7e4 < lemma1["t_max_lemma1_unproved"] < 2.72e4 and lemma1["proved"] is False and len(lemma1["reasons"]) == 4
 assert lemma1["Q1"] == gains.d21

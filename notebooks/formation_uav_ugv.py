@@ -218,7 +218,7 @@ show(figure, "estimator.png")
 # The bound holds with room to spare here. The worst case $|e_0| \to \infty$ takes exactly $T$, and
 # starts of this size need 53–90 % of it.
 #
-# ## 3. The design: what is certified, what is not stated, and why
+# ## 3. The design: what is certified, what is only estimated, and why
 #
 # Nothing is synthesised, since the problem carries every gain. The design checks each hypothesis
 # the paper states, with its values: the graph (Assumption 2, Lemma 2), the UGV block, the offsets
@@ -226,16 +226,17 @@ show(figure, "estimator.png")
 # and the leader's bounds (Assumptions 1, 3). It then writes a certificate, which is verified
 # independently.
 #
-# **Stated:** the estimator's times $T_x, T_y, T_\theta$ and $T_s = 3.1416$ s (rounded up).
+# **Bounds:** the estimator's times $T_x, T_y, T_\theta$ and $T_s = 3.1416$ s (rounded up). They rest
+# on li2025's Lemma 1, which the paper cites and the toolbox does not re-derive (an assumption says so).
 #
-# **Null, with the reasons recorded:**
-# - `uav_tracking_time`: Theorem 2 is proved with LaSalle's invariance principle: $\dot V_2 \le 0$
+# **Estimates, not guarantees, each with its reason:**
+# - `uav_tracking_time` (no value): Theorem 2 is proved with LaSalle's invariance principle: $\dot V_2 \le 0$
 #   gives convergence as $t \to \infty$, not a time.
-# - `ugv_formation_time`: Theorem 3's number is computed but is not a bound. Lemma 3 with the
+# - `ugv_formation_time`: Theorem 3's number is computed and stated, but it is not a bound. Lemma 3 with the
 #   exponents $(p_2+1)/2$, $(q_2+1)/2$ that (58)–(62) actually give yields 14.34 s (with $\varpi = 0.5$,
 #   ours). The printed formula uses $p_2$, $q_2$ and gives half of that, 7.17 s. Neither is proved:
 #   $\zeta$ holds a state, and the adaptation error is assumed bounded; the record lists five reasons.
-# - `min_distance_guarantee`: the RPF keeps the UGVs apart only if $g_i$ stays finite, and that
+# - `min_distance_guarantee` ($R_{in}$, the paper's claim): the RPF keeps the UGVs apart only if $g_i$ stays finite, and that
 #   needs the unproved boundedness too.
 
 # %%
@@ -251,6 +252,7 @@ for c in analysis.conditions:
 report = verify(certificate)
 print("\nverify:", report.verdict.value)
 print("bounds:", certificate.bounds)
+print("estimates:", {k: e["value"] for k, e in certificate.estimates.items()})
 t3 = analysis.theorem3
 print(f"Theorem 3 (unproved): α = {t3['alpha']:.4f}, β = {t3['beta']:.4f}, ϖ = {t3['varpi']}: "
       f"{t3['t_max_unproved']:.3f} s; the printed formula {t3['t_printed_formula']:.3f} s; proved = {t3['proved']}")
@@ -260,7 +262,9 @@ print("UAVs:", analysis.uav["reason"][:120] + "…")
 print("distance:", analysis.collision["reason"][:120] + "…")
 assert analysis.certified and all(c.holds for c in analysis.conditions) and report.verdict.value == "VERIFIED"
 assert certificate.bounds["estimator_time"] == 3.1416 and T_s <= certificate.bounds["estimator_time"]
-assert all(certificate.bounds[k] is None for k in ("uav_tracking_time", "ugv_formation_time", "min_distance_guarantee"))
+assert set(certificate.estimates) == {"uav_tracking_time", "ugv_formation_time", "min_distance_guarantee"}
+assert not set(certificate.estimates) & set(certificate.bounds)
+assert certificate.estimates["ugv_formation_time"]["value"] == t3["t_max_unproved"]
 assert round(t3["t_max_unproved"], 2) == 14.34 and round(t3["t_printed_formula"], 2) == 7.17 and not t3["proved"]
 assert math.isclose(t3["t_max_unproved"], 2 * t3["t_printed_formula"], rel_tol=1e-12) and len(t3["reasons"]) == 5
 

@@ -49,11 +49,6 @@ class FormationResult:
     paths: tuple[Path, ...]
 
 
-def _record(checks: Any, name: str) -> dict:
-    value = next((c.get("value", {}) for c in checks if c.get("name") == name), {})
-    return value if isinstance(value, dict) else {}
-
-
 def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None = None, t_end: float | None = None,
                          progress: bool = False, controllers: Sequence[str] = CONTROLLERS) -> FormationResult:
     """Simulate a ``formation-uav-ugv`` certificate; write ``metrics.json``, the trajectory and the figures.
@@ -83,13 +78,13 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     bounds = estimator_settling_times(problem.uav)
     estimator_bound = max(bounds.values())
     measured = [v for v in metrics["uav"]["estimator_convergence_time"].values() if v is not None]
-    unproved = _record(certificate.checks, "theorem3.t_max_unproved")
+    unproved = certificate.estimates.get("ugv_formation_time", {})
     metrics["bounds"] = {
         "estimator_T_s": estimator_bound,
         "estimator_measured_over_T_s": (max(measured) / estimator_bound) if len(measured) == 3 else None,
-        "theorem3_unproved": unproved.get("t_max_unproved", unproved.get("T3")),
-        "note": "T_s is proved (the estimator's error dynamics are exact); Theorem 3's UGV time is not "
-                "(see the certificate's theorem3.t_max_unproved record)",
+        "theorem3_unproved": unproved.get("value") if isinstance(unproved, dict) else None,
+        "note": "T_s is proved (the estimator's error dynamics are exact; li2025's Lemma 1 is cited); Theorem 3's "
+                "UGV time is not (the certificate's estimates.ugv_formation_time gives the reasons)",
     }
     metrics["scenario"] = scenario
     metrics["paper"] = PAPER_TIMES[scenario]

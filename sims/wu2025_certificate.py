@@ -213,25 +213,26 @@ def _metrics(run: AttitudeRun, certificate: Any, executions: dict | None = None)
     """``metrics.json`` of a run: :func:`sims.wu2025_metrics.attitude_metrics`, the design, the settling."""
     metrics = attitude_metrics(run, executions)
     metrics["design"] = DESIGN_NAME
-    metrics["settling"] = _settling_comparison(run.problem, metrics, certificate.checks)
+    metrics["settling"] = _settling_comparison(run.problem, metrics, certificate.estimates)
     return metrics
 
 
-def _settling_comparison(problem: AttitudeProblem, metrics: dict, checks: Any) -> dict[str, Any]:
+def _settling_comparison(problem: AttitudeProblem, metrics: dict, estimates: Any) -> dict[str, Any]:
     """Measured convergence of the proposed scheme against Lemma 1's ``t_max`` (not a proved bound).
 
-    ``t_max`` is recomputed from the problem; the certificate's own record (check
-    ``lemma1.t_max_unproved``) is shown next to it.
+    ``t_max`` is recomputed from the problem; the certificate's own estimate (``estimates.t_max``,
+    not a guarantee) is shown next to it.
     """
     t_max = wu2025_settling_bound(problem.gains, problem.n_followers).t_max
-    record = next((c.get("value", {}) for c in checks if c.get("name") == "lemma1.t_max_unproved"), {})
-    stated = record.get("t_max_lemma1_unproved") if isinstance(record, dict) else None
+    estimate = estimates.get("t_max") if isinstance(estimates, dict) else None
+    stated = estimate.get("value") if isinstance(estimate, dict) else None
     measured = metrics["schemes"]["stm"]["beta1_convergence_time_0.1"]
     return {"t_max_lemma1_unproved": t_max, "certificate_t_max_lemma1_unproved": stated,
             "measured_beta1_time_0.1_stm": measured,
             "t_max_over_measured": None if not measured else t_max / measured,
             "note": "t_max is Lemma 1's number with (48)'s Q1, Q2; it is not a proved bound for this "
-                    "controller (see the certificate), and the residual set it refers to has an unknown size"}
+                    "controller (the certificate's estimates.t_max gives the reasons), and the residual set it "
+                    "refers to has an unknown size"}
 
 
 def _total(values: list) -> float:

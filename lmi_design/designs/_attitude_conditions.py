@@ -7,33 +7,42 @@ One computation for the design and the verifier, from the spec alone:
   the leader inside its angle bounds on a grid of ``[0, t_end]``; the exponents; ``T* ≤ T``;
   ``ı`` below (11); the self-triggering gains of (36), (39); the saturation level);
 * :func:`lemma1_record`: ``Q1``, ``Q2`` of (48) and Lemma 1's ``t_max`` — **not a proved bound**
-  for this controller (:data:`UNPROVED_REASONS`), so the certificate states ``t_max = null`` and
-  keeps the number under ``t_max_lemma1_unproved``, with ``"proved": false``;
-* :func:`stated_bounds`: what is stated.  Only ``trigger_interval_max`` is a number: the rule (36)
-  sets each execution interval to ``(g tanh(ϵ) + ḡ)/max{Ϝ, |ϵ̇|} < (g + ḡ)/Ϝ`` (``|tanh| < 1``), a
-  fact of the rule that no Lyapunov step enters.  It is the exact rational value of the stored
-  float64 gains rounded up to :data:`DIGITS` significant digits.  The interval's lower bound
-  ``(ḡ − g)/max{Ϝ, sup|ϵ̇*|}`` needs ``sup|ϵ̇*|``, which is not known before a run, so it is a
-  formula (:func:`trigger_record`), never a number.
+  for this controller (:data:`UNPROVED_REASONS`);
+* :func:`stated_bounds`: the certificate's ``bounds``, the one number that is proved:
+  ``trigger_interval_max``.  The rule (36) sets each execution interval to
+  ``(g tanh(ϵ) + ḡ)/max{Ϝ, |ϵ̇|} < (g + ḡ)/Ϝ`` (``|tanh| < 1``), a fact of the rule that no
+  Lyapunov step enters.  It is the exact rational value of the stored float64 gains rounded up to
+  :data:`DIGITS` significant digits;
+* :func:`stated_estimates`: the certificate's ``estimates``, numbers that are *not* guarantees,
+  each with its reason: Lemma 1's ``t_max`` (its proof fails for this controller), the interval's
+  lower bound ``trigger_interval_min`` (``(ḡ − g)/max{Ϝ, sup|ϵ̇*|}`` needs ``sup|ϵ̇*|``, not known
+  before a run: no number) and ``constraints_from`` (the theorem's ``T*``, resting on the same
+  steps as ``t_max``);
+* :func:`analyse`: all of it for one spec (:class:`AttitudeAnalysis`), what the design writes and
+  what ``rebuild`` recomputes.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from decimal import ROUND_CEILING, Decimal, localcontext
 from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
-from lmi_design.designs._closed_form import Condition
+from lmi_design.designs._attitude_spec import AttitudeSelftriggeredSpec
+from lmi_design.designs._closed_form import Condition, Verdicts
 from stability.deferred_constraints import iota_limit
+from stability.errors import SpecError
 from stability.wu2025_example import wu2025_sigma_min
 from stability.wu2025_parameters import odd_fraction, wu2025_settling_bound
 from stability.wu2025_problem import AttitudeProblem
 
-__all__ = ["Condition", "DIGITS", "LEADER_GRID_STEP", "UNPROVED_REASONS", "BOUND_KEYS", "attitude_conditions",
-           "leader_margin", "lemma1_record", "trigger_record", "stated_bounds", "round_up"]
+__all__ = ["Condition", "DIGITS", "LEADER_GRID_STEP", "UNPROVED_REASONS", "AttitudeAnalysis", "analyse",
+           "attitude_conditions", "leader_margin", "lemma1_record", "trigger_record", "stated_bounds",
+           "stated_estimates", "round_up"]
 
 #: Significant digits of the stated ``trigger_interval_max``.
 DIGITS = 6
@@ -52,8 +61,6 @@ UNPROVED_REASONS = (
     "(d) the residual set's P contains unknown constants (the approximation-error bounds and the ideal fuzzy "
     "weights), so t_max bounds the time to reach a set of unknown size",
 )
-#: The certificate's ``bounds``: ``trigger_interval_max`` stated, the others ``null`` (not proved / not known).
-BOUND_KEYS = ("trigger_interval_max", "trigger_interval_min", "t_max", "constraints_from")
 
 
 def round_up(value: Fraction, digits: int = DIGITS) -> float:
@@ -208,13 +215,89 @@ def trigger_record(problem: AttitudeProblem) -> dict:
 
 
 def stated_bounds(problem: AttitudeProblem) -> dict[str, Any]:
-    """The certificate's ``bounds`` (module docstring): ``trigger_interval_max``, the rest ``None``.
+    """The certificate's ``bounds`` (module docstring): ``trigger_interval_max`` only.
 
     Examples
     --------
     >>> from stability.wu2025_problem import WU2025_PROBLEM
     >>> stated_bounds(WU2025_PROBLEM)
-    {'trigger_interval_max': 0.0600001, 'trigger_interval_min': None, 't_max': None, 'constraints_from': None}
+    {'trigger_interval_max': 0.0600001}
     """
-    return {"trigger_interval_max": round_up(_interval_max(problem)), "trigger_interval_min": None, "t_max": None,
-            "constraints_from": None}
+    return {"trigger_interval_max": round_up(_interval_max(problem))}
+
+
+def stated_estimates(problem: AttitudeProblem, lemma1: dict, trigger: dict) -> dict[str, dict]:
+    """The certificate's ``estimates`` (module docstring): ``t_max``, ``trigger_interval_min``,
+    ``constraints_from``, each ``{"value", "reason"}``; ``lemma1`` and ``trigger`` are
+    :func:`lemma1_record` and :func:`trigger_record` of ``problem``.
+
+    Examples
+    --------
+    >>> from stability.wu2025_problem import WU2025_PROBLEM
+    >>> e = stated_estimates(WU2025_PROBLEM, lemma1_record(WU2025_PROBLEM), trigger_record(WU2025_PROBLEM))
+    >>> round(e["t_max"]["value"], 1), e["trigger_interval_min"]["value"], e["constraints_from"]["value"]
+    (27078.3, None, 3.0)
+    """
+    return {
+        "t_max": {"value": lemma1["t_max_lemma1_unproved"],
+                  "reason": "Lemma 1's t_max = " + lemma1["formula"] + " with Q1, Q2 of (48) (check "
+                            "lemma1.t_max_unproved), not a proved bound for this controller: "
+                            + "; ".join(UNPROVED_REASONS)},
+        "trigger_interval_min": {
+            "value": None,
+            "reason": f"every execution interval of (36) is above {trigger['lower_formula']} = "
+                      f"{trigger['g_bar_minus_g']:.6g}/max{{{trigger['Fv']:.6g}, sup|d eps*/dt|}} s, and sup|d eps*/dt| "
+                      "is not known before a run: no number is stated (Zeno-freeness is not certified; check "
+                      "self_trigger.interval)"},
+        "constraints_from": {
+            "value": problem.gains.T_star,
+            "reason": "wu2025's theorem: every angle and rate inside its bounds from T* on. That follows from a "
+                      "bounded V, i.e. from the same steps (25)-(48) as t_max (reasons (a)-(d)), so it is not "
+                      "proved; the deferral itself (s = ħL starts inside, ħ = 1 from T*) is checked by "
+                      "wu2025.iota_limit and wu2025.deferral_time"},
+    }
+
+
+@dataclass(frozen=True, eq=False)
+class AttitudeAnalysis(Verdicts):
+    """Everything the design computes from a spec, before and whether or not it writes a certificate.
+
+    Attributes
+    ----------
+    spec : AttitudeSelftriggeredSpec
+    conditions : tuple of Condition
+        :func:`attitude_conditions` (every one required).
+    lemma1 : dict
+        Lemma 1's unproved ``t_max`` with ``Q1``, ``Q2``, their terms, ``q`` and the reasons.
+    trigger : dict
+        The execution interval of (36): stated upper bound, lower bound as a formula.
+    bounds : dict
+        The certificate's ``bounds`` (:func:`stated_bounds`).
+    estimates : dict
+        The certificate's ``estimates`` (:func:`stated_estimates`).
+
+    Examples
+    --------
+    >>> a = analyse(AttitudeSelftriggeredSpec())
+    >>> a.status, a.bounds["trigger_interval_max"], round(a.estimates["t_max"]["value"])
+    ('certified', 0.0600001, 27078)
+    """
+
+    spec: AttitudeSelftriggeredSpec
+    conditions: tuple[Condition, ...]
+    lemma1: dict
+    trigger: dict
+    bounds: dict
+    estimates: dict
+
+    ALL_HOLD = "every condition of wu2025's theorem holds"
+
+
+def analyse(spec: AttitudeSelftriggeredSpec) -> AttitudeAnalysis:
+    """Evaluate every condition and the stated numbers (no certificate yet)."""
+    if not isinstance(spec, AttitudeSelftriggeredSpec):
+        raise SpecError("spec", f"expected AttitudeSelftriggeredSpec, got {type(spec).__name__}")
+    problem = spec.problem
+    lemma1, trigger = lemma1_record(problem), trigger_record(problem)
+    return AttitudeAnalysis(spec, attitude_conditions(problem, spec.simulation.t_end), lemma1, trigger,
+                            stated_bounds(problem), stated_estimates(problem, lemma1, trigger))

@@ -1,8 +1,9 @@
 """What the ``attitude-selftriggered`` design reports: the certificate's records and the CLI's outcome.
 
-The certificate's ``checks`` (those :func:`lmi_design.designs._attitude_verify.rebuild` recomputes
-are :func:`verifiable_checks`) and ``assumptions``, and the CLI's :class:`Outcome` (``--json``
-payload and text report).  Nothing here computes a number or decides whether a certificate is
+The certificate's sections (:func:`certificate_sections`: what the design writes and
+:func:`lmi_design.designs._attitude_verify.rebuild` recomputes, ``checks`` and ``assumptions``
+among them), and the CLI's :class:`Outcome` (``--json`` payload and text report).  Nothing here
+computes a number or decides whether a certificate is
 issued (:mod:`lmi_design.designs._attitude_conditions`, :mod:`lmi_design.designs.attitude_selftriggered`).
 """
 
@@ -14,15 +15,14 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 from lmi_design.certificate import Certificate
 from lmi_design.designs._attitude_conditions import UNPROVED_REASONS, Condition
+from lmi_design.designs._attitude_spec import gains_from_problem
+from lmi_design.designs._closed_form import Sections
 
 if TYPE_CHECKING:
-    from lmi_design.designs.attitude_selftriggered import AttitudeAnalysis
+    from lmi_design.designs._attitude_conditions import AttitudeAnalysis
 
-__all__ = ["CHECK_PREFIXES", "Outcome", "verifiable_checks", "certificate_checks", "certificate_assumptions",
+__all__ = ["Outcome", "verifiable_checks", "certificate_checks", "certificate_assumptions", "certificate_sections",
            "guarantee"]
-
-#: Prefixes of the check names :func:`verifiable_checks` writes (verification flags unknown ones).
-CHECK_PREFIXES = ("wu2025.", "lemma1.", "self_trigger.")
 
 
 def _shown(value: Any) -> str:
@@ -34,15 +34,10 @@ def guarantee(bounds: Mapping[str, Any], lemma1: Mapping[str, Any]) -> str:
     return ("Every hypothesis of wu2025's theorem listed in checks holds for this problem. The self-triggered "
             "rule (36) makes every execution interval shorter than trigger_interval_max = "
             f"{bounds['trigger_interval_max']:.6g} s ((g + g_bar)/Fv) and longer than (g_bar - g)/max{{Fv, "
-            "sup|d eps*/dt|}, a number only once sup|d eps*/dt| is known. Nothing is stated about convergence: "
+            "sup|d eps*/dt|}, a number only once sup|d eps*/dt| is known. Nothing is proved about convergence: "
             f"Lemma 1's t_max ({lemma1['t_max_lemma1_unproved']:.6g} s) is not a proved bound for this controller "
             "(reasons (a)-(d) in assumptions), so t_max and constraints_from (the theorem's T*, from which the "
-            "states stay inside their bounds) are null.")
-
-
-def _condition_check(c: Condition) -> dict:
-    return {"name": f"wu2025.{c.name}", "verdict": "PASS" if c.holds else "FAIL", "value": c.record(),
-            "meaning": f"{c.source}: {c.expression} (required)"}
+            "states stay inside their bounds) are estimates, not bounds.")
 
 
 def verifiable_checks(conditions: Sequence[Condition], lemma1: Mapping[str, Any], trigger: Mapping[str, Any],
@@ -50,15 +45,15 @@ def verifiable_checks(conditions: Sequence[Condition], lemma1: Mapping[str, Any]
     """The ``checks`` verification recomputes: every condition (``wu2025.assumption1_graph`` …), Lemma 1's
     unproved ``t_max`` (``lemma1.t_max_unproved``), the execution interval (``self_trigger.interval``)
     and the guarantee in words."""
-    out = [_condition_check(c) for c in conditions]
+    out = [c.check("wu2025") for c in conditions]
     out.append({"name": "lemma1.t_max_unproved", "verdict": "INFO", "value": dict(lemma1),
                 "meaning": "Lemma 1's t_max with Q1, Q2 of (48): NOT a bound (proved: false; reasons (a)-(d)); "
-                           "bounds.t_max is null"})
+                           "stated as estimates.t_max"})
     out.append({"name": "self_trigger.interval", "verdict": "INFO", "value": dict(trigger),
                 "meaning": "the execution interval of (36): below (g + g_bar)/Fv (stated, rounded up, as "
                            "bounds.trigger_interval_max); above (g_bar - g)/max{Fv, sup|d eps*/dt|}, a formula "
-                           "(sup|d eps*/dt| is not known a priori; with it at most Fv the interval is at least "
-                           "lower_if_rate_at_most_Fv)"})
+                           "(sup|d eps*/dt| is not known a priori, estimates.trigger_interval_min has no value; "
+                           "with it at most Fv the interval is at least lower_if_rate_at_most_Fv)"})
     out.append({"name": "self_trigger.guarantee", "verdict": "INFO", "value": guarantee(bounds, lemma1),
                 "meaning": "what the conditions and the stated bounds give, under the assumptions"})
     return out
@@ -78,12 +73,14 @@ def certificate_assumptions(analysis: AttitudeAnalysis) -> list:
     return [
         {"name": "t_max not proved",
          "statement": "Lemma 1's t_max = 1/(Q1 q (1 - c)) + 1/(Q2 q (c_bar - 1)) is computed (check "
-                      "lemma1.t_max_unproved) but not stated: " + "; ".join(UNPROVED_REASONS),
+                      "lemma1.t_max_unproved) and stated as an estimate (estimates.t_max), not as a bound: "
+                      + "; ".join(UNPROVED_REASONS),
          "value": list(UNPROVED_REASONS)},
         {"name": "constraints not proved",
          "statement": "the theorem's claim that every angle and rate stays inside its bounds from T* on follows "
-                      "from a bounded V, i.e. from the same steps (25)-(48) as t_max: bounds.constraints_from is "
-                      "null. The deferral itself (s = ħL starts inside, ħ = 1 from T*) is checked by iota_limit"},
+                      "from a bounded V, i.e. from the same steps (25)-(48) as t_max: T* is stated as an estimate "
+                      "(estimates.constraints_from), not as a bound. The deferral itself (s = ħL starts inside, "
+                      "ħ = 1 from T*) is checked by iota_limit"},
         {"name": "our constants",
          "statement": "§4 does not print Λ (ours: Λ = adaptation_gain · I), Lemma 1's q or ı (ours: ı = "
                       "iota_fraction × the limit (11), per state, gains.iota)",
@@ -115,6 +112,13 @@ def certificate_assumptions(analysis: AttitudeAnalysis) -> list:
     ]
 
 
+def certificate_sections(analysis: AttitudeAnalysis) -> Sections:
+    """Everything the certificate holds for ``analysis``: the design writes it, ``rebuild`` recomputes it."""
+    a = analysis
+    return Sections(problem=a.spec.to_dict(), gains=gains_from_problem(a.spec.problem), bounds=a.bounds,
+                    estimates=a.estimates, assumptions=certificate_assumptions(a), checks=certificate_checks(a))
+
+
 # ---------------------------------------------------------------------------
 # The CLI's outcome
 # ---------------------------------------------------------------------------
@@ -131,7 +135,7 @@ class Outcome:
     certificate: Certificate | None
 
     def payload(self, path: Path | None = None) -> dict:
-        """The ``--json`` object: status, bounds, every condition, Lemma 1's unproved t_max, also on failure."""
+        """The ``--json`` object: status, bounds, estimates, every condition, Lemma 1's record, also on failure."""
         a = self.analysis
         return {
             "design": "attitude-selftriggered", "status": a.status, "message": a.message(),
@@ -139,13 +143,13 @@ class Outcome:
             "digest": self.certificate.digest if self.certificate is not None else None,
             "verified": self.certificate is not None, "paper_problem": a.spec.is_paper_problem,
             "simulation": {**a.spec.simulation.to_dict(), "steps": a.spec.simulation.steps},
-            "bounds": dict(a.bounds), "proved": {k: a.certified and a.bounds[k] is not None for k in a.bounds},
+            "bounds": dict(a.bounds), "proved": {k: a.certified for k in a.bounds}, "estimates": dict(a.estimates),
             "t_max_lemma1_unproved": dict(a.lemma1), "self_trigger": dict(a.trigger),
             "conditions": [{"name": c.name, **c.record()} for c in a.conditions],
         }
 
     def text(self, path: Path | None = None) -> str:
-        """Human-readable report: conditions, the stated bound, what is not stated and why."""
+        """Human-readable report: conditions, the proved bound, the estimates and why they are not bounds."""
         a, spec = self.analysis, self.analysis.spec
         head = f"certified: {path}" if a.certified else "NOT certified (no certificate written)"
         source = "wu2025 §4 (our graph for the missing Figure 1)" if spec.is_paper_problem else "wu2025, own problem"
@@ -160,13 +164,14 @@ class Outcome:
         lines += ["  bounds:" if a.certified else "  bounds (NOT certified: nothing below is proved):",
                   f"    trigger_interval_max {a.bounds['trigger_interval_max']:>10.6g} s  {proved}every execution "
                   f"interval of (36) is below (g + ḡ)/Ϝ = {s['upper']:.6g} s",
-                  f"    trigger_interval_min {'—':>10}    not a number: ≥ (ḡ − g)/max{{Ϝ, sup|ϵ̇*|}} = "
-                  f"{s['g_bar_minus_g']:.6g}/max{{{s['Fv']:g}, sup|ϵ̇*|}} s, sup|ϵ̇*| unknown a priori",
-                  f"    t_max                {'—':>10}    NOT stated: Lemma 1 gives {t['t_max_lemma1_unproved']:.6g} s "
+                  "  estimates (NOT guarantees):",
+                  f"    t_max                {a.estimates['t_max']['value']:>10.6g} s  Lemma 1's number "
                   f"(Q1 = {t['Q1']:.6g}, Q2 = {t['Q2']:.6g}, q = {t['q']:g}), not proved for this controller:"]
         lines += [f"      {reason}" for reason in t["reasons"]]
-        lines.append(f"    constraints_from     {'—':>10}    NOT stated: the constraints from T* = "
-                     f"{spec.problem.gains.T_star:g} s rest on the same steps")
+        lines += [f"    trigger_interval_min {'—':>10}    no number: ≥ (ḡ − g)/max{{Ϝ, sup|ϵ̇*|}} = "
+                  f"{s['g_bar_minus_g']:.6g}/max{{{s['Fv']:g}, sup|ϵ̇*|}} s, sup|ϵ̇*| unknown a priori",
+                  f"    constraints_from     {a.estimates['constraints_from']['value']:>10.6g} s  the theorem's T*: "
+                  "the constraints from T* on rest on the same steps as t_max"]
         if not a.certified:
             lines.append(f"  {a.message()}")
         if self.certificate is not None:

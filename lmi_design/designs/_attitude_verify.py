@@ -1,68 +1,55 @@
-""":func:`rebuild` of an ``attitude-selftriggered`` certificate: every stated number from ``problem`` alone.
+""":func:`rebuild` of an ``attitude-selftriggered`` certificate: every key it holds, from ``problem`` alone.
 
 There are no matrix conditions (the ``ConditionSet`` is empty) and no decision variables.  From
 ``problem`` (:class:`~lmi_design.designs._attitude_spec.AttitudeSelftriggeredSpec`) the verifier
-recomputes, with the design's own formulas (:mod:`lmi_design.designs._attitude_conditions`):
+runs the design's own analysis (:func:`~lmi_design.designs._attitude_conditions.analyse`) and
+recomputes every section the design writes
+(:func:`~lmi_design.designs._attitude_report.certificate_sections`):
 
-* the ``gains``: every field of the problem's gains and the derived ``ı`` per state;
-* the ``bounds``: ``trigger_interval_max`` (exactly) and the ``null`` of the others;
-* the ``checks``: every condition's values and verdict (``σmin(L + B)``, the leader's margin, the
-  exponents, ``max ı/limit`` …), Lemma 1's unproved record (``Q1``, ``Q2``, their terms,
-  ``t_max_lemma1_unproved``, the reasons), the execution interval and the guarantee in words;
+* ``problem`` and ``assumptions``, whole: the stored problem is the spec's ``to_dict()``, the
+  assumptions are those the design states for it;
+* ``gains``: every field of the problem's gains and the derived ``ı`` per state;
+* ``bounds``: ``trigger_interval_max``, the exact value of ``(g + ḡ)/Ϝ`` rounded up;
+* ``estimates`` (not guarantees): Lemma 1's ``t_max``, ``trigger_interval_min`` (no value) and
+  ``constraints_from`` (the theorem's ``T*``), each with its reason;
+* ``checks``: every condition's record (``σmin(L + B)``, the leader's margin, the exponents,
+  ``max ı/limit`` …), Lemma 1's record (``Q1``, ``Q2``, their terms, the reasons), the execution
+  interval and the guarantee in words, each entry whole; an entry that is none of them is refuted;
 * that a certificate may be issued at all (every condition holds).
 
-Floats match to 1e-9 relative (:func:`lmi_design.designs._common.matches`): the same
-formulas re-evaluated.  Any edit to a number, a gain or the problem is refuted.
+Comparison rules (:mod:`lmi_design.designs._closed_form`): ``problem``, ``assumptions``,
+``gains`` and ``bounds`` exactly (as JSON, types included: a bound one ulp off is refuted);
+``estimates`` and ``checks`` to 1e-9 relative, float recomputations of the same formulas.
 """
 
 from __future__ import annotations
 
-from typing import Any, Mapping
-
 from lmi_design.certificate import Certificate
 from lmi_design.conditions import ConditionSet
-from lmi_design.designs._attitude_conditions import (
-    attitude_conditions,
-    lemma1_record,
-    stated_bounds,
-    trigger_record,
-)
-from lmi_design.designs._attitude_report import CHECK_PREFIXES, verifiable_checks
-from lmi_design.designs._attitude_spec import AttitudeSelftriggeredSpec, gains_from_problem
-from lmi_design.designs._closed_form import field_claims, record_claims
-from lmi_design.registry import Claim, Rebuilt
+from lmi_design.designs._attitude_conditions import analyse
+from lmi_design.designs._attitude_report import certificate_sections
+from lmi_design.designs._attitude_spec import AttitudeSelftriggeredSpec
+from lmi_design.designs._closed_form import sections_claims
+from lmi_design.registry import Rebuilt
 
 __all__ = ["rebuild"]
 
-_NOT_STATED = {"trigger_interval_min": "a formula: sup|d eps*/dt| is not known a priori",
-               "t_max": "not proved: Lemma 1's t_max rests on steps (25), (37)-(41) that do not hold as printed",
-               "constraints_from": "not proved: rests on the same steps as t_max"}
-
-
-def _field_claims(kind: str, stored: Any, recomputed: Mapping[str, Any], meaning: str) -> list[Claim]:
-    return field_claims(kind, stored, recomputed, meaning, _NOT_STATED)
-
 
 def rebuild(certificate: Certificate) -> Rebuilt:
-    """Recompute the gains, the bounds, every condition and every record (module docstring).
+    """Recompute every section of ``certificate`` from its problem (module docstring).
 
     Examples
     --------
     >>> from lmi_design.designs.attitude_selftriggered import design
     >>> cert = design(AttitudeSelftriggeredSpec())
     >>> claims = rebuild(cert).claims
-    >>> all(c.holds for c in claims), "checks.lemma1.t_max_unproved" in {c.name for c in claims}
+    >>> all(c.holds for c in claims), {"problem", "estimates.t_max", "checks.lemma1.t_max_unproved"} <= {
+    ...     c.name for c in claims}
     (True, True)
     """
-    spec = AttitudeSelftriggeredSpec.from_dict(certificate.problem)
-    problem = spec.problem
-    claims = _field_claims("gains", certificate.gains, gains_from_problem(problem),
-                           "problem.gains, and ı = iota_fraction × the limit (11) per state")
-    bounds = stated_bounds(problem)
-    claims += _field_claims("bounds", certificate.bounds, bounds,
-                            "(g + g_bar)/Fv of problem.gains, exactly, rounded up to 6 significant digits")
-    conditions = attitude_conditions(problem, spec.simulation.t_end)
-    records = verifiable_checks(conditions, lemma1_record(problem), trigger_record(problem), bounds)
-    claims += record_claims(certificate.checks, records, CHECK_PREFIXES, conditions,
-                            "every hypothesis of wu2025's theorem")
+    analysis = analyse(AttitudeSelftriggeredSpec.from_dict(certificate.problem))
+    claims = sections_claims(certificate, certificate_sections(analysis), analysis.conditions,
+                             hypotheses="every hypothesis of wu2025's theorem",
+                             gains="problem.gains, and ı = iota_fraction × the limit (11) per state",
+                             bounds="(g + g_bar)/Fv of problem.gains, exactly, rounded up to 6 significant digits")
     return Rebuilt(ConditionSet((), ()), {}, tuple(claims))

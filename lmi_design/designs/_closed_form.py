@@ -6,23 +6,36 @@ they have in common live here once:
 
 * :class:`Condition`, one hypothesis evaluated (its values, verdict and source);
 * :func:`failure_message`, the sentence that names each failing condition with its values;
+* :class:`Sections`, everything a certificate holds, computed once from the spec — by the design
+  to write it and by ``rebuild`` to re-derive it, so what is written is what verify recomputes;
 * :func:`certify`, a verified certificate (the verifier must agree, or it is a bug);
-* :func:`field_claims`, verify's claims for a (nested) table of stated numbers.
+* :func:`sections_claims`, verify's claims on every key of the certificate (from
+  :func:`field_claims`, :func:`record_claims` and :func:`~lmi_design.designs._common.section_claims`).
+
+How stored and recomputed numbers are compared (the same code computes both, so only a different
+platform's last bit could differ, and that refutes, the safe side):
+
+* ``problem``, ``assumptions``, ``gains`` and ``bounds``: exactly, as JSON, types included
+  (:func:`~lmi_design.designs._common.same_json`): a bound edited by one ulp is refuted;
+* ``estimates`` and the ``checks`` records: 1e-9 relative (:func:`~lmi_design.designs._common.matches`),
+  float recomputations of the same formulas (eigenvalues, powers); strings, booleans and key sets
+  exactly.  Neither section is a guarantee.
 """
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 from lmi_design.certificate import Certificate, toolbox_version
-from lmi_design.designs._common import matches
+from lmi_design.designs._common import matches, same_json, section_claims
 from lmi_design.registry import Claim
 from stability.errors import InfeasibleError
 
-__all__ = ["Condition", "Verdicts", "NotCertifiedError", "failure_message", "certify", "field_claims",
-           "record_claims"]
+__all__ = ["Condition", "Verdicts", "NotCertifiedError", "failure_message", "Sections", "certify", "field_claims",
+           "record_claims", "sections_claims"]
 
 
 @dataclass(frozen=True)
@@ -63,6 +76,17 @@ class Condition:
         """JSON form: expression, values, verdict, required (always: every condition gates), source."""
         return {"expression": self.expression, "values": dict(self.values), "verdict": self.verdict,
                 "required": True, "source": self.source}
+
+    def check(self, paper: str) -> dict:
+        """The certificate's ``checks`` entry ``<paper>.<name>``: PASS or FAIL, with :meth:`record` as its value.
+
+        Examples
+        --------
+        >>> Condition("radii", "0 < R_in < R_out", {"R_in": 3.0}, True, "li2025 (35)").check("li2025")["name"]
+        'li2025.radii'
+        """
+        return {"name": f"{paper}.{self.name}", "verdict": "PASS" if self.holds else "FAIL", "value": self.record(),
+                "meaning": f"{self.source}: {self.expression} (required)"}
 
 
 class Verdicts:
@@ -116,8 +140,44 @@ def failure_message(conditions: Sequence[Condition], all_hold: str) -> str:
     return "; ".join(parts) or all_hold
 
 
-def certify(*, design: str, problem: dict, gains: dict, bounds: dict, assumptions: dict, checks: list,
-            note: str) -> Certificate:
+@dataclass(frozen=True)
+class Sections:
+    """Every section of a closed-form certificate but ``decision`` (always empty) and the reports.
+
+    The design and its ``rebuild`` build this from the same analysis of the spec; the values are
+    stored as their JSON form (tuples become lists, numpy floats plain floats), so the sections
+    held in memory are exactly the ones a reader of the file gets back.
+
+    Attributes
+    ----------
+    problem : dict
+        The spec's ``to_dict()``.
+    gains, bounds : dict
+        The gains and the proved bounds.
+    estimates : dict
+        ``{name: {"value": number or None, "reason": str}}``: numbers that are not guarantees.
+    assumptions, checks : list
+        What the statement takes for granted, and the recomputed records (every entry whole).
+
+    Examples
+    --------
+    >>> Sections({}, {"k": (1.0, 2.0)}, {}, {}, [], []).gains
+    {'k': [1.0, 2.0]}
+    """
+
+    problem: dict
+    gains: dict
+    bounds: dict
+    estimates: dict
+    assumptions: list
+    checks: list
+
+    def __post_init__(self) -> None:
+        for name in ("problem", "gains", "bounds", "estimates", "assumptions", "checks"):
+            object.__setattr__(self, name, json.loads(json.dumps(getattr(self, name), allow_nan=False)))
+
+
+def certify(*, design: str, sections: Sections, note: str) -> Certificate:
     """A certificate of a closed-form design, verified by :func:`lmi_design.verify.verify` before it is returned.
 
     Raises
@@ -128,8 +188,9 @@ def certify(*, design: str, problem: dict, gains: dict, bounds: dict, assumption
     """
     from lmi_design.verify import verify
 
-    draft = Certificate.create(design=design, problem=problem, decision={}, gains=gains, bounds=bounds,
-                               assumptions=assumptions, checks=checks,
+    draft = Certificate.create(design=design, problem=sections.problem, decision={}, gains=sections.gains,
+                               bounds=sections.bounds, estimates=sections.estimates,
+                               assumptions=sections.assumptions, checks=sections.checks,
                                solver={"name": "none", "version": toolbox_version(), "status": "closed-form",
                                        "note": note})
     report = verify(draft)
@@ -138,59 +199,86 @@ def certify(*, design: str, problem: dict, gains: dict, bounds: dict, assumption
     return draft.replace(verification=report.to_dict())
 
 
-def field_claims(kind: str, stored: Any, recomputed: Mapping[str, Any], meaning: str,
-                 not_stated: Mapping[str, str] | None = None) -> list[Claim]:
-    """One claim per leaf of ``recomputed`` (nested tables such as ``gains.ugv`` recurse), plus one for extra keys.
+def field_claims(kind: str, stored: Any, recomputed: Mapping[str, Any], meaning: str, *,
+                 same: Callable[[Any, Any], bool] = same_json, whole: bool = False) -> list[Claim]:
+    """One claim per leaf of ``recomputed``, one refuting claim per stored key it does not have.
 
-    A leaf whose recomputed value is ``None`` (a bound deliberately not stated) takes its meaning
-    from ``not_stated``.
+    Nested tables (``gains.ugv``) recurse, unless ``whole``: then each entry (an estimate's
+    ``{"value", "reason"}``) is one claim compared whole.  ``same`` compares a stored leaf with its
+    recomputed value (exact JSON equality by default).  An extra key's claim is named by its path
+    (``bounds.max_delay_claimed``), so verify's message names it.
 
     Examples
     --------
-    >>> [c.holds for c in field_claims("bounds", {"T": 1.0, "x": 2}, {"T": 1.0}, "a bound")]
-    [True, False]
+    >>> [(c.name, c.holds) for c in field_claims("bounds", {"T": 1.0, "x": 2}, {"T": 1.0}, "a bound")]
+    [('bounds.T', True), ('bounds.x', False)]
+    >>> [c.holds for c in field_claims("bounds", {"T": 1.0000000001}, {"T": 1.0}, "a bound")]  # exact
+    [False]
     """
     stored = stored if isinstance(stored, Mapping) else {}
-    not_stated = not_stated or {}
     claims = []
     for key, value in recomputed.items():
-        if isinstance(value, Mapping):
-            claims += field_claims(f"{kind}.{key}", stored.get(key), value, meaning, not_stated)
+        if isinstance(value, Mapping) and not whole:
+            claims += field_claims(f"{kind}.{key}", stored.get(key), value, meaning, same=same)
         else:
-            claims.append(Claim(f"{kind}.{key}", stored.get(key), value, key in stored and matches(stored[key], value),
-                                not_stated.get(key, meaning) if value is None else meaning))
-    extra = sorted(set(stored) - set(recomputed))
-    if extra:
-        claims.append(Claim(kind, sorted(stored), list(recomputed), False, f"unknown {kind} stated: {extra}"))
+            claims.append(Claim(f"{kind}.{key}", stored.get(key), value, key in stored and same(stored[key], value),
+                                meaning))
+    claims += [Claim(f"{kind}.{key}", stored[key], None, False, f"unknown key: nothing in {kind} is called {key!r}")
+               for key in sorted(set(stored) - set(recomputed), key=str)]
     return claims
 
 
-def record_claims(stored_checks: Sequence[Any], records: Sequence[Mapping[str, Any]], prefixes: tuple[str, ...],
+def record_claims(stored_checks: Sequence[Any], records: Sequence[Mapping[str, Any]],
                   conditions: Sequence[Condition], hypotheses: str) -> list[Claim]:
-    """The claims on a closed-form certificate's ``checks``: one per recomputed record, one against
-    stored records under ``prefixes`` that nothing recomputes, and one that every condition holds.
+    """The claims on a closed-form certificate's ``checks``: each record recomputed whole, each
+    stored entry nothing recomputes refuted, and that every condition holds.
 
-    ``hypotheses`` names what must hold for a certificate to be issued (e.g. "every hypothesis
-    li2025 states").
+    A closed-form design has no matrix condition, so every stored entry must be one of ``records``,
+    exactly once; one that is not (whatever its name or verdict), a repeated name or an entry
+    without a name is a false claim named after it (``checks.<name>``).  ``hypotheses`` names what
+    must hold for a certificate to be issued (e.g. "every hypothesis li2025 states").
 
     Examples
     --------
     >>> record = {"name": "p.a", "verdict": "holds", "meaning": "m"}
     >>> ok = Condition("a", "x > 0", {"x": 1}, True, "here")
-    >>> [c.holds for c in record_claims([record, {"name": "p.b"}], [record], ("p.",), [ok], "it")]
-    [True, False, True]
+    >>> [(c.name, c.holds) for c in record_claims([record, {"name": "made.up"}], [record], [ok], "it")]
+    [('checks.p.a', True), ('checks.made.up', False), ('certified', True)]
     """
-    checks = {c.get("name"): c for c in stored_checks if isinstance(c, Mapping)}
+    names = [c.get("name") if isinstance(c, Mapping) else None for c in stored_checks]
+    stored = {name: entry for name, entry in zip(names, stored_checks) if isinstance(name, str)}
     claims = []
     for record in records:
-        stored = checks.get(record["name"])
-        claims.append(Claim(f"checks.{record['name']}", (stored or {}).get("verdict"), record["verdict"],
-                            matches(stored, record), record["meaning"]))
-    names = {r["name"] for r in records}
-    extra = sorted(n for n in checks if isinstance(n, str) and n.startswith(prefixes) and n not in names)
-    if extra:
-        claims.append(Claim("checks", extra, "not recomputed", False, f"records nobody recomputes: {extra}"))
+        name = record["name"]
+        entry = stored.get(name)
+        claims.append(Claim(f"checks.{name}", (entry or {}).get("verdict"), record["verdict"],
+                            names.count(name) == 1 and matches(entry, record), record["meaning"]))
+    known = {r["name"] for r in records}
+    claims += [Claim(f"checks.{name}", entry, None, False, "a check entry nothing recomputes")
+               for name, entry in stored.items() if name not in known]
+    claims += [Claim(f"checks[{index}]", entry, None, False, "a check entry without a name")
+               for index, (name, entry) in enumerate(zip(names, stored_checks)) if not isinstance(name, str)]
     failing = [c.name for c in conditions if not c.holds]
     claims.append(Claim("certified", "every condition holds", failing or "none", not failing,
                         f"a certificate is issued only when {hypotheses} holds"))
+    return claims
+
+
+def sections_claims(certificate: Certificate, sections: Sections, conditions: Sequence[Condition], *,
+                    hypotheses: str, gains: str, bounds: str) -> list[Claim]:
+    """Every claim a closed-form ``rebuild`` states: the certificate against ``sections`` recomputed from its problem.
+
+    ``problem`` and ``assumptions`` whole, ``gains`` and ``bounds`` leaf by leaf exactly,
+    ``estimates`` entry by entry, ``checks`` record by record (module docstring: the comparison
+    rules), and that every condition holds.  ``gains`` and ``bounds`` are the meanings of those
+    claims (how the numbers follow from the problem).  Together they name every key the
+    certificate may hold, so :func:`lmi_design.verify.unchecked_keys` finds none left.
+    """
+    claims = section_claims(certificate, sections.problem, sections.assumptions)
+    claims += field_claims("gains", certificate.gains, sections.gains, gains)
+    claims += field_claims("bounds", certificate.bounds, sections.bounds, bounds)
+    claims += field_claims("estimates", certificate.estimates, sections.estimates,
+                           "an estimate, NOT a guarantee: its value and reason recomputed from problem",
+                           same=matches, whole=True)
+    claims += record_claims(certificate.checks, sections.checks, conditions, hypotheses)
     return claims

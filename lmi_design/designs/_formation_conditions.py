@@ -9,32 +9,42 @@ One computation for the design and the verifier, from the spec alone:
 * :func:`estimator_record`: the estimator's settling times ``T_ix, T_iy, T_iθ = π m/(2√(C D))``
   and ``T_s``, **proved** (:mod:`stability.li2025_bounds`);
 * :func:`theorem3_record`: ``α``, ``β`` of (63) and Lemma 3's time — **not a proved bound**
-  (:data:`UNPROVED_REASONS`), so the certificate states ``ugv_formation_time = null`` and keeps
-  the number under ``t_max_unproved`` with ``"proved": false``, next to the printed formula's;
+  (:data:`UNPROVED_REASONS`), next to the printed formula's;
 * :func:`uav_record`, :func:`collision_record`: why the UAVs' tracking time and the UGVs' smallest
-  distance are not stated;
-* :func:`stated_bounds`: what is stated.  The estimator's times are float64 evaluations of
-  ``π m/(2√(C D))``, stated rounded up to :data:`DIGITS` significant digits (after a 1e-12
-  relative margin that covers the evaluation's few-ulp error), so each stated number is above the
-  real bound; ``T_s`` is the largest stated one.
+  distance are not proved;
+* :func:`stated_bounds`: the certificate's ``bounds``, the estimator's times only.  They are
+  float64 evaluations of ``π m/(2√(C D))``, stated rounded up to :data:`DIGITS` significant digits
+  (after a 1e-12 relative margin that covers the evaluation's few-ulp error), so each stated
+  number is above the real bound; ``T_s`` is the largest stated one.  They rest on li2025's
+  Lemma 1, a fixed-time stability result it cites and the toolbox does not re-derive (said in
+  ``assumptions``);
+* :func:`stated_estimates`: the certificate's ``estimates``, numbers that are *not* guarantees,
+  each with its reason: ``uav_tracking_time`` (no value: Theorem 2 is asymptotic),
+  ``ugv_formation_time`` (Theorem 3's time, its proof fails) and ``min_distance_guarantee`` (the
+  ``R_in`` li2025 claims, resting on the same unproved boundedness);
+* :func:`analyse`: all of it for one spec (:class:`FormationAnalysis`), what the design writes and
+  what ``rebuild`` recomputes.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from decimal import ROUND_CEILING, Decimal, localcontext
 from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
-from lmi_design.designs._closed_form import Condition
+from lmi_design.designs._closed_form import Condition, Verdicts
+from lmi_design.designs._formation_spec import FormationUavUgvSpec
+from stability.errors import SpecError
 from stability.li2025_bounds import COORDINATES, estimator_lemma1_constants, estimator_settling, theorem3_numbers
 from stability.li2025_problem import N_UAV, N_UGV, LiProblem
 
-__all__ = ["Condition", "DIGITS", "UNPROVED_REASONS", "UAV_REASON", "COLLISION_REASON", "BOUND_KEYS",
-           "formation_conditions", "estimator_record", "theorem3_record", "uav_record", "collision_record",
-           "stated_bounds", "round_up"]
+__all__ = ["Condition", "DIGITS", "UNPROVED_REASONS", "UAV_REASON", "COLLISION_REASON", "FormationAnalysis",
+           "analyse", "formation_conditions", "estimator_record", "theorem3_record", "uav_record", "collision_record",
+           "stated_bounds", "stated_estimates", "round_up"]
 
 #: Significant digits of the stated estimator times.
 DIGITS = 6
@@ -62,9 +72,6 @@ UAV_REASON = ("Theorem 2 is proved with LaSalle's invariance principle on V2 (53
 COLLISION_REASON = ("the RPF (35) enters the manifold (38) through g_i = g0 + Σ_j J_ij, infinite at "
                     "‖x_gi − x_gj‖ = R_in: the UGVs stay farther apart than R_in only if g_i stays finite along "
                     "solutions (s_i and the inputs bounded), which needs Theorem 3's bounded V3, not proved")
-#: The certificate's ``bounds``: the estimator's times stated, the others ``null`` (not proved).
-BOUND_KEYS = ("estimator_time_x", "estimator_time_y", "estimator_time_theta", "estimator_time",
-              "uav_tracking_time", "ugv_formation_time", "min_distance_guarantee")
 
 
 def round_up(value: float, digits: int = DIGITS) -> float:
@@ -260,17 +267,92 @@ def collision_record(problem: LiProblem) -> dict:
 
 
 def stated_bounds(problem: LiProblem) -> dict[str, Any]:
-    """The certificate's ``bounds`` (module docstring): the estimator's times, the rest ``None``.
+    """The certificate's ``bounds`` (module docstring): the estimator's times and ``T_s``.
 
     Examples
     --------
     >>> from stability.li2025_problem import LI2025_PROBLEM
-    >>> stated_bounds(LI2025_PROBLEM)  # doctest: +NORMALIZE_WHITESPACE
-    {'estimator_time_x': 2.5651, 'estimator_time_y': 3.1416, 'estimator_time_theta': 1.93352,
-     'estimator_time': 3.1416, 'uav_tracking_time': None, 'ugv_formation_time': None,
-     'min_distance_guarantee': None}
+    >>> stated_bounds(LI2025_PROBLEM)
+    {'estimator_time_x': 2.5651, 'estimator_time_y': 3.1416, 'estimator_time_theta': 1.93352, 'estimator_time': 3.1416}
     """
     record = estimator_record(problem)
     times = {f"estimator_time_{name}": c["T_stated"] for name, c in record["coordinates"].items()}
-    return {**times, "estimator_time": record["T_s_stated"], "uav_tracking_time": None, "ugv_formation_time": None,
-            "min_distance_guarantee": None}
+    return {**times, "estimator_time": record["T_s_stated"]}
+
+
+def stated_estimates(problem: LiProblem, theorem3: dict) -> dict[str, dict]:
+    """The certificate's ``estimates`` (module docstring), each ``{"value", "reason"}``; ``theorem3`` is
+    :func:`theorem3_record` of ``problem``.
+
+    Examples
+    --------
+    >>> from stability.li2025_problem import LI2025_PROBLEM
+    >>> e = stated_estimates(LI2025_PROBLEM, theorem3_record(LI2025_PROBLEM, 0.5))
+    >>> e["uav_tracking_time"]["value"], round(e["ugv_formation_time"]["value"], 3), e["min_distance_guarantee"]["value"]
+    (None, 14.344, 3.0)
+    """
+    return {
+        "uav_tracking_time": {"value": None, "reason": "no number: " + UAV_REASON},
+        "ugv_formation_time": {
+            "value": theorem3["t_max_unproved"],
+            "reason": "Theorem 3's time, Lemma 3 with the exponents (p2+1)/2, (q2+1)/2: " + theorem3["formula"]
+                      + f" with alpha, beta of (63) and our varpi = {theorem3['varpi']:.6g} (the printed formula "
+                      f"{theorem3['printed_formula']} gives {theorem3['t_printed_formula']:.6g} s; check "
+                      "theorem3.t_max_unproved), not a proved bound: " + "; ".join(UNPROVED_REASONS)},
+        "min_distance_guarantee": {
+            "value": problem.ugv.R_in,
+            "reason": "li2025 claims ||x_gi - x_gj|| > R_in at all times, not proved: " + COLLISION_REASON
+                      + "; the simulation measures the smallest distance (check collision.min_distance)"},
+    }
+
+
+@dataclass(frozen=True, eq=False)
+class FormationAnalysis(Verdicts):
+    """Everything the design computes from a spec, before and whether or not it writes a certificate.
+
+    Attributes
+    ----------
+    spec : FormationUavUgvSpec
+    conditions : tuple of Condition
+        :func:`formation_conditions` (every one required).
+    estimator : dict
+        The estimator's settling times per coordinate and ``T_s`` (proved).
+    uav : dict
+        Why the UAVs' tracking time is not proved.
+    theorem3 : dict
+        Theorem 3's ``α``, ``β``, unproved time, the printed formula's and the reasons.
+    collision : dict
+        ``R_in`` and why no distance is proved.
+    bounds : dict
+        The certificate's ``bounds`` (:func:`stated_bounds`).
+    estimates : dict
+        The certificate's ``estimates`` (:func:`stated_estimates`).
+
+    Examples
+    --------
+    >>> a = analyse(FormationUavUgvSpec())
+    >>> a.status, a.bounds["estimator_time"], round(a.estimates["ugv_formation_time"]["value"], 3)
+    ('certified', 3.1416, 14.344)
+    """
+
+    spec: FormationUavUgvSpec
+    conditions: tuple[Condition, ...]
+    estimator: dict
+    uav: dict
+    theorem3: dict
+    collision: dict
+    bounds: dict
+    estimates: dict
+
+    ALL_HOLD = "every condition li2025 states holds"
+
+
+def analyse(spec: FormationUavUgvSpec) -> FormationAnalysis:
+    """Evaluate every condition and the stated numbers (no certificate yet)."""
+    if not isinstance(spec, FormationUavUgvSpec):
+        raise SpecError("spec", f"expected FormationUavUgvSpec, got {type(spec).__name__}")
+    problem = spec.problem
+    theorem3 = theorem3_record(problem, spec.simulation.varpi)
+    return FormationAnalysis(spec, formation_conditions(problem), estimator_record(problem), uav_record(problem),
+                             theorem3, collision_record(problem), stated_bounds(problem),
+                             stated_estimates(problem, theorem3))

@@ -1,8 +1,9 @@
 """What the ``formation-uav-ugv`` design reports: the certificate's records and the CLI's outcome.
 
-The certificate's ``checks`` (those :func:`lmi_design.designs._formation_verify.rebuild` recomputes
-are :func:`verifiable_checks`) and ``assumptions``, and the CLI's :class:`Outcome` (``--json``
-payload and text report).  Nothing here computes a number or decides whether a certificate is
+The certificate's sections (:func:`certificate_sections`: what the design writes and
+:func:`lmi_design.designs._formation_verify.rebuild` recomputes, ``checks`` and ``assumptions``
+among them), and the CLI's :class:`Outcome` (``--json`` payload and text report).  Nothing here
+computes a number or decides whether a certificate is
 issued (:mod:`lmi_design.designs._formation_conditions`, :mod:`lmi_design.designs.formation_uav_ugv`).
 """
 
@@ -13,16 +14,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 from lmi_design.certificate import Certificate
+from lmi_design.designs._closed_form import Sections
 from lmi_design.designs._formation_conditions import UNPROVED_REASONS, Condition
+from lmi_design.designs._formation_spec import gains_from_problem
 
 if TYPE_CHECKING:
-    from lmi_design.designs.formation_uav_ugv import FormationAnalysis
+    from lmi_design.designs._formation_conditions import FormationAnalysis
 
-__all__ = ["CHECK_PREFIXES", "Outcome", "verifiable_checks", "certificate_checks", "certificate_assumptions",
+__all__ = ["Outcome", "verifiable_checks", "certificate_checks", "certificate_assumptions", "certificate_sections",
            "guarantee"]
-
-#: Prefixes of the check names :func:`verifiable_checks` writes (verification flags unknown ones).
-CHECK_PREFIXES = ("li2025.", "estimator.", "uav.", "theorem3.", "collision.", "formation.")
 
 
 def _shown(value: Any) -> str:
@@ -35,17 +35,12 @@ def guarantee(bounds: Mapping[str, Any], theorem3: Mapping[str, Any]) -> str:
             "estimator makes every follower's estimate of the leader's x, y and heading exact by "
             f"estimator_time_x, _y, _theta = {bounds['estimator_time_x']:.6g}, {bounds['estimator_time_y']:.6g}, "
             f"{bounds['estimator_time_theta']:.6g} s, so by T_s = estimator_time = {bounds['estimator_time']:.6g} s "
-            "(pi m/(2 sqrt(C D)), rounded up), whatever the initial estimates. Nothing else is stated: the UAVs' "
+            "(pi m/(2 sqrt(C D)), rounded up), whatever the initial estimates. Nothing else is proved: the UAVs' "
             "tracking is asymptotic (Theorem 2, LaSalle), Theorem 3's time for the UGVs' formation "
             f"({theorem3['t_max_unproved']:.6g} s with our alpha, beta, varpi; the printed formula gives "
             f"{theorem3['t_printed_formula']:.6g} s) is not a proved bound (reasons (a)-(e) in assumptions), and "
             "no distance between UGVs is guaranteed (the RPF needs the same unproved boundedness), so "
-            "uav_tracking_time, ugv_formation_time and min_distance_guarantee are null.")
-
-
-def _condition_check(c: Condition) -> dict:
-    return {"name": f"li2025.{c.name}", "verdict": "PASS" if c.holds else "FAIL", "value": c.record(),
-            "meaning": f"{c.source}: {c.expression} (required)"}
+            "uav_tracking_time, ugv_formation_time and min_distance_guarantee are estimates, not bounds.")
 
 
 def verifiable_checks(conditions: Sequence[Condition], estimator: Mapping[str, Any], uav: Mapping[str, Any],
@@ -54,21 +49,21 @@ def verifiable_checks(conditions: Sequence[Condition], estimator: Mapping[str, A
     estimator's times (``estimator.settling_times``), the UAVs' (``uav.tracking_time``), Theorem 3's
     unproved time (``theorem3.t_max_unproved``), the distance (``collision.min_distance``) and the
     guarantee in words (``formation.guarantee``)."""
-    out = [_condition_check(c) for c in conditions]
+    out = [c.check("li2025") for c in conditions]
     out += [
         {"name": "estimator.settling_times", "verdict": "INFO", "value": dict(estimator),
          "meaning": "li2025 (20), (22), (23): T = pi m/(2 sqrt(C D)) per coordinate, proved (Lemma 1 on the exact "
                     "error dynamics); stated rounded up as bounds.estimator_time_x, _y, _theta and T_s as "
                     "bounds.estimator_time"},
         {"name": "uav.tracking_time", "verdict": "INFO", "value": dict(uav),
-         "meaning": "Theorem 2 gives no time (asymptotic, LaSalle): bounds.uav_tracking_time is null"},
+         "meaning": "Theorem 2 gives no time (asymptotic, LaSalle): estimates.uav_tracking_time has no value"},
         {"name": "theorem3.t_max_unproved", "verdict": "INFO", "value": dict(theorem3),
          "meaning": "Theorem 3's alpha, beta of (63) and Lemma 3's time with the exponents (p2+1)/2, (q2+1)/2, "
                     "next to the printed formula's: NOT a bound (proved: false; reasons (a)-(e)); "
-                    "bounds.ugv_formation_time is null"},
+                    "stated as estimates.ugv_formation_time"},
         {"name": "collision.min_distance", "verdict": "INFO", "value": dict(collision),
          "meaning": "R_in and the distances the simulation's min_ugv_distance is compared with; no distance is "
-                    "guaranteed: bounds.min_distance_guarantee is null"},
+                    "guaranteed: li2025's R_in is stated as estimates.min_distance_guarantee"},
         {"name": "formation.guarantee", "verdict": "INFO", "value": guarantee(bounds, theorem3),
          "meaning": "what the conditions and the stated bounds give, under the assumptions"},
     ]
@@ -93,10 +88,19 @@ def certificate_assumptions(analysis: FormationAnalysis) -> list:
                       "H = L + B nonsingular (check li2025.assumption2_graph); the pinned followers use x0'",
          "value": {"lambda_min_H": next(c for c in analysis.conditions
                                         if c.name == "assumption2_graph").values["lambda_min_H"]}},
+        {"name": "estimator bound from a cited lemma",
+         "statement": "bounds.estimator_time_x, _y, _theta and estimator_time rest on li2025 Lemma 1, the fixed-time "
+                      "stability result it cites (Parsegov et al. 2012: V' <= -a V^c - b V^(2-c) with c in (1, 2) "
+                      "gives V = 0 by pi/(2 (c - 1) sqrt(a b)) from any start), which the toolbox does not "
+                      "re-derive. It computes Lemma 1's a, b, c for V = e^2/2 of the exact error dynamics and the "
+                      "bound pi m/(2 sqrt(C D)) (check estimator.settling_times); for this scalar dynamics the "
+                      "bound is also the exact time from e(0) = infinity, m * integral of du/(C + D u^2) over "
+                      "(0, infinity) (docs/reconstruction/li2025.md)",
+         "value": {"m": uav.m, "C": list(uav.C), "D": list(uav.D)}},
         {"name": "uav tracking not proved", "statement": analysis.uav["reason"]},
         {"name": "ugv formation time not proved",
-         "statement": "Theorem 3's time is computed (check theorem3.t_max_unproved) but not stated: "
-                      + "; ".join(UNPROVED_REASONS),
+         "statement": "Theorem 3's time is computed (check theorem3.t_max_unproved) and stated as an estimate "
+                      "(estimates.ugv_formation_time), not as a bound: " + "; ".join(UNPROVED_REASONS),
          "value": list(UNPROVED_REASONS)},
         {"name": "collision avoidance not proved",
          "statement": analysis.collision["reason"] + "; the simulation measures the smallest distance",
@@ -130,6 +134,13 @@ def certificate_assumptions(analysis: FormationAnalysis) -> list:
     ]
 
 
+def certificate_sections(analysis: FormationAnalysis) -> Sections:
+    """Everything the certificate holds for ``analysis``: the design writes it, ``rebuild`` recomputes it."""
+    a = analysis
+    return Sections(problem=a.spec.to_dict(), gains=gains_from_problem(a.spec.problem), bounds=a.bounds,
+                    estimates=a.estimates, assumptions=certificate_assumptions(a), checks=certificate_checks(a))
+
+
 # ---------------------------------------------------------------------------
 # The CLI's outcome
 # ---------------------------------------------------------------------------
@@ -146,7 +157,7 @@ class Outcome:
     certificate: Certificate | None
 
     def payload(self, path: Path | None = None) -> dict:
-        """The ``--json`` object: status, bounds, every condition and every record, also on failure."""
+        """The ``--json`` object: status, bounds, estimates, every condition and every record, also on failure."""
         a = self.analysis
         return {
             "design": "formation-uav-ugv", "status": a.status, "message": a.message(),
@@ -155,13 +166,13 @@ class Outcome:
             "verified": self.certificate is not None, "paper_problem": a.spec.is_paper_problem,
             "straight_line": a.spec.is_straight_line,
             "simulation": {**a.spec.simulation.to_dict(), "steps": a.spec.simulation.steps},
-            "bounds": dict(a.bounds), "proved": {k: a.certified and a.bounds[k] is not None for k in a.bounds},
+            "bounds": dict(a.bounds), "proved": {k: a.certified for k in a.bounds}, "estimates": dict(a.estimates),
             "estimator": dict(a.estimator), "theorem3_unproved": dict(a.theorem3), "uav": dict(a.uav),
             "collision": dict(a.collision), "conditions": [{"name": c.name, **c.record()} for c in a.conditions],
         }
 
     def text(self, path: Path | None = None) -> str:
-        """Human-readable report: conditions, the stated bounds, what is not stated and why."""
+        """Human-readable report: conditions, the proved bounds, the estimates and why they are not bounds."""
         a, spec = self.analysis, self.analysis.spec
         head = f"certified: {path}" if a.certified else "NOT certified (no certificate written)"
         source = ("li2025 §5.1 (our graph for the missing Figure 3, our circular leader)" if spec.is_paper_problem
@@ -181,13 +192,15 @@ class Outcome:
                          f"= {c['T']:.6g} s (C = {c['C']:g}, D = {c['D']:g}, m = {e['m']:g})")
         lines += [f"    estimator_time      {b['estimator_time']:>10.6g} s  {proved}T_s = max (the text's 'T_s < max' "
                   "reads ≤)",
-                  f"    uav_tracking_time   {'—':>10}    NOT stated: Theorem 2 is asymptotic (LaSalle)",
-                  f"    ugv_formation_time  {'—':>10}    NOT stated: Theorem 3 gives {t['t_max_unproved']:.6g} s "
+                  "  estimates (NOT guarantees):",
+                  f"    uav_tracking_time   {'—':>10}    no number: Theorem 2 is asymptotic (LaSalle)",
+                  f"    ugv_formation_time  {a.estimates['ugv_formation_time']['value']:>10.6g} s  Theorem 3's time "
                   f"(α = {t['alpha']:.6g}, β = {t['beta']:.6g}, ϖ = {t['varpi']:g}; the printed formula "
                   f"{t['t_printed_formula']:.6g} s), not proved:"]
         lines += [f"      {reason}" for reason in t["reasons"]]
-        lines.append(f"    min_distance        {'—':>10}    NOT stated: R_in = {a.collision['R_in']:g}; the RPF keeps "
-                     "the UGVs apart only if g_i stays finite (unproved); the simulation measures it")
+        lines.append(f"    min_distance        {a.estimates['min_distance_guarantee']['value']:>10.6g} m  li2025's "
+                     "R_in: the RPF keeps the UGVs apart only if g_i stays finite (unproved); the simulation "
+                     "measures it")
         if not a.certified:
             lines.append(f"  {a.message()}")
         if self.certificate is not None:

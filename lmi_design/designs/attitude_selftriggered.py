@@ -15,29 +15,26 @@ conditions and numbers are :mod:`lmi_design.designs._attitude_conditions`; the c
 and the CLI's report :mod:`lmi_design.designs._attitude_report`.
 
 **What is certified.**  A certificate is issued when every condition holds.  ``bounds`` states
-``trigger_interval_max = (g + ḡ)/Ϝ`` (rounded up); ``t_max``, ``constraints_from`` and
-``trigger_interval_min`` are ``null``.  Lemma 1's ``t_max`` (27 078 s for §4) is kept in the check
-``lemma1.t_max_unproved`` with ``"proved": false`` and the four reasons it is not a bound for this
-controller (docs/certificate.md).
+the one proved number, ``trigger_interval_max = (g + ḡ)/Ϝ`` (rounded up).  ``estimates`` holds
+what is *not* a guarantee, each with its reason: Lemma 1's ``t_max`` (27 078 s for §4; its proof
+fails for this controller, four reasons, docs/certificate.md), ``trigger_interval_min`` (no
+value: it needs ``sup|ϵ̇*|``) and ``constraints_from`` (the theorem's ``T*``, resting on the same
+steps).  The certificate is closed: ``verify`` re-derives every key (:mod:`~lmi_design.designs._attitude_verify`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from lmi_design.certificate import Certificate
-from lmi_design.designs._closed_form import NotCertifiedError, Verdicts, certify
 from lmi_design.designs._attitude_conditions import (
     UNPROVED_REASONS,
+    AttitudeAnalysis,
     Condition,
-    attitude_conditions,
-    lemma1_record,
-    stated_bounds,
-    trigger_record,
+    analyse,
 )
-from lmi_design.designs._attitude_report import Outcome, certificate_assumptions, certificate_checks
+from lmi_design.designs._attitude_report import Outcome, certificate_sections
 from lmi_design.designs._attitude_spec import AttitudeSelftriggeredSpec, AttitudeSimulation, gains_from_problem
 from lmi_design.designs._attitude_verify import rebuild
+from lmi_design.designs._closed_form import NotCertifiedError, certify
 from lmi_design.registry import DesignEntry
 from stability.errors import SpecError
 
@@ -58,52 +55,9 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, eq=False)
-class AttitudeAnalysis(Verdicts):
-    """Everything the design computes before it writes a certificate.
-
-    Attributes
-    ----------
-    spec : AttitudeSelftriggeredSpec
-    conditions : tuple of Condition
-        :func:`~lmi_design.designs._attitude_conditions.attitude_conditions` (every one required).
-    lemma1 : dict
-        Lemma 1's unproved ``t_max`` with ``Q1``, ``Q2``, their terms, ``q`` and the reasons.
-    trigger : dict
-        The execution interval of (36): stated upper bound, lower bound as a formula.
-    bounds : dict
-        The certificate's ``bounds``.
-
-    Examples
-    --------
-    >>> a = analyse(AttitudeSelftriggeredSpec())
-    >>> a.status, a.bounds["trigger_interval_max"], a.bounds["t_max"], round(a.lemma1["t_max_lemma1_unproved"])
-    ('certified', 0.0600001, None, 27078)
-    """
-
-    spec: AttitudeSelftriggeredSpec
-    conditions: tuple[Condition, ...]
-    lemma1: dict
-    trigger: dict
-    bounds: dict
-
-    ALL_HOLD = "every condition of wu2025's theorem holds"
-
-
-
-def analyse(spec: AttitudeSelftriggeredSpec) -> AttitudeAnalysis:
-    """Evaluate every condition and the stated numbers (no certificate yet)."""
-    if not isinstance(spec, AttitudeSelftriggeredSpec):
-        raise SpecError("spec", f"expected AttitudeSelftriggeredSpec, got {type(spec).__name__}")
-    problem = spec.problem
-    return AttitudeAnalysis(spec, attitude_conditions(problem, spec.simulation.t_end), lemma1_record(problem),
-                            trigger_record(problem), stated_bounds(problem))
-
-
 def _certify(analysis: AttitudeAnalysis) -> Certificate:
-    return certify(design="attitude-selftriggered", problem=analysis.spec.to_dict(), gains=gains_from_problem(analysis.spec.problem),
-                   bounds=dict(analysis.bounds), assumptions=certificate_assumptions(analysis),
-                   checks=certificate_checks(analysis), note="no decision variables: closed-form conditions of wu2025's theorem")
+    return certify(design="attitude-selftriggered", sections=certificate_sections(analysis),
+                   note="no decision variables: closed-form conditions of wu2025's theorem")
 
 
 def design(spec: AttitudeSelftriggeredSpec, *, solver: str | None = None) -> Certificate:
@@ -119,8 +73,8 @@ def design(spec: AttitudeSelftriggeredSpec, *, solver: str | None = None) -> Cer
     Examples
     --------
     >>> cert = design(AttitudeSelftriggeredSpec())
-    >>> cert.bounds["t_max"], cert.gains["G"], len(cert.gains["iota"]), cert.verification["verdict"]
-    (None, 3.0, 4, 'VERIFIED')
+    >>> cert.bounds, cert.gains["G"], round(cert.estimates["t_max"]["value"]), cert.verification["verdict"]
+    ({'trigger_interval_max': 0.0600001}, 3.0, 27078, 'VERIFIED')
     """
     if solver is not None:
         raise SpecError("--solver", "attitude-selftriggered solves nothing (closed-form conditions)")
@@ -144,4 +98,5 @@ DESIGN = DesignEntry(
     rebuild=rebuild,
     example="attitude_selftriggered.toml",
     scenario="sims.wu2025_certificate",
+    closed=True,
 )

@@ -18,30 +18,25 @@ conditions and numbers are :mod:`lmi_design.designs._formation_conditions` (the 
 
 **What is certified.**  A certificate is issued when every condition holds.  ``bounds`` states the
 estimator's ``estimator_time_x``, ``_y``, ``_theta`` (``π m/(2√(C D))``, rounded up) and
-``estimator_time = T_s``, their maximum (3.1416 s for §5.1); ``uav_tracking_time`` (Theorem 2 is
-asymptotic), ``ugv_formation_time`` and ``min_distance_guarantee`` are ``null``.  Theorem 3's time
-(14.344 s for §5.1, ours; 7.172 s by the printed formula) is kept in the check
-``theorem3.t_max_unproved`` with ``"proved": false`` and the reasons it is not a bound
-(docs/certificate.md).
+``estimator_time = T_s``, their maximum (3.1416 s for §5.1), resting on li2025's Lemma 1, which
+it cites (an assumption says so).  ``estimates`` holds what is *not* a guarantee, each with its
+reason: ``uav_tracking_time`` (no value: Theorem 2 is asymptotic), ``ugv_formation_time``
+(Theorem 3's time, 14.344 s for §5.1 with our ϖ; 7.172 s by the printed formula; its proof
+fails, docs/certificate.md) and ``min_distance_guarantee`` (li2025's ``R_in``, unproved).  The
+certificate is closed: ``verify`` re-derives every key (:mod:`~lmi_design.designs._formation_verify`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from lmi_design.certificate import Certificate
-from lmi_design.designs._closed_form import NotCertifiedError, Verdicts, certify
+from lmi_design.designs._closed_form import NotCertifiedError, certify
 from lmi_design.designs._formation_conditions import (
     UNPROVED_REASONS,
     Condition,
-    collision_record,
-    estimator_record,
-    formation_conditions,
-    stated_bounds,
-    theorem3_record,
-    uav_record,
+    FormationAnalysis,
+    analyse,
 )
-from lmi_design.designs._formation_report import Outcome, certificate_assumptions, certificate_checks
+from lmi_design.designs._formation_report import Outcome, certificate_sections
 from lmi_design.designs._formation_spec import FormationSimulation, FormationUavUgvSpec, gains_from_problem
 from lmi_design.designs._formation_verify import rebuild
 from lmi_design.registry import DesignEntry
@@ -64,59 +59,9 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, eq=False)
-class FormationAnalysis(Verdicts):
-    """Everything the design computes before it writes a certificate.
-
-    Attributes
-    ----------
-    spec : FormationUavUgvSpec
-    conditions : tuple of Condition
-        :func:`~lmi_design.designs._formation_conditions.formation_conditions` (every one required).
-    estimator : dict
-        The estimator's settling times per coordinate and ``T_s`` (proved).
-    uav : dict
-        Why the UAVs' tracking time is not stated.
-    theorem3 : dict
-        Theorem 3's ``α``, ``β``, unproved time, the printed formula's and the reasons.
-    collision : dict
-        ``R_in`` and why no distance is guaranteed.
-    bounds : dict
-        The certificate's ``bounds``.
-
-    Examples
-    --------
-    >>> a = analyse(FormationUavUgvSpec())
-    >>> a.status, a.bounds["estimator_time"], a.bounds["ugv_formation_time"], round(a.theorem3["t_max_unproved"], 3)
-    ('certified', 3.1416, None, 14.344)
-    """
-
-    spec: FormationUavUgvSpec
-    conditions: tuple[Condition, ...]
-    estimator: dict
-    uav: dict
-    theorem3: dict
-    collision: dict
-    bounds: dict
-
-    ALL_HOLD = "every condition li2025 states holds"
-
-
-
-def analyse(spec: FormationUavUgvSpec) -> FormationAnalysis:
-    """Evaluate every condition and the stated numbers (no certificate yet)."""
-    if not isinstance(spec, FormationUavUgvSpec):
-        raise SpecError("spec", f"expected FormationUavUgvSpec, got {type(spec).__name__}")
-    problem = spec.problem
-    return FormationAnalysis(spec, formation_conditions(problem), estimator_record(problem), uav_record(problem),
-                             theorem3_record(problem, spec.simulation.varpi), collision_record(problem),
-                             stated_bounds(problem))
-
-
 def _certify(analysis: FormationAnalysis) -> Certificate:
-    return certify(design="formation-uav-ugv", problem=analysis.spec.to_dict(), gains=gains_from_problem(analysis.spec.problem),
-                   bounds=dict(analysis.bounds), assumptions=certificate_assumptions(analysis),
-                   checks=certificate_checks(analysis), note="no decision variables: closed-form conditions of li2025")
+    return certify(design="formation-uav-ugv", sections=certificate_sections(analysis),
+                   note="no decision variables: closed-form conditions of li2025")
 
 
 def design(spec: FormationUavUgvSpec, *, solver: str | None = None) -> Certificate:
@@ -159,4 +104,5 @@ DESIGN = DesignEntry(
     scenario="sims.li2025_certificate",
     examples={"circle": "formation_uav_ugv.toml", "straight-line": "formation_uav_ugv_straight_line.toml",
               "table1-order": "formation_uav_ugv_table1_order.toml"},
+    closed=True,
 )

@@ -154,9 +154,15 @@ def test_lemma1_record_against_a_hand_computation(certificate) -> None:
 
 def test_bounds_state_only_the_trigger_interval(certificate, tmp_path) -> None:
     content = json.loads(write_certificate(certificate, tmp_path / "c.json").read_text())
-    bounds = content["bounds"]
-    assert bounds == {"trigger_interval_max": 0.0600001, "trigger_interval_min": None, "t_max": None,
-                      "constraints_from": None}
+    bounds, estimates = content["bounds"], content["estimates"]
+    assert bounds == {"trigger_interval_max": 0.0600001}
+    # what is not proved is an estimate with its reason, never a bound (nor a null in bounds)
+    assert set(estimates) == {"t_max", "trigger_interval_min", "constraints_from"}
+    assert estimates["t_max"]["value"] == _records(certificate)["lemma1.t_max_unproved"]["value"][
+        "t_max_lemma1_unproved"] and all(tag in estimates["t_max"]["reason"] for tag in ("(a)", "(b)", "(c)", "(d)"))
+    assert estimates["trigger_interval_min"]["value"] is None and "sup|d eps*/dt|" in estimates[
+        "trigger_interval_min"]["reason"]
+    assert estimates["constraints_from"]["value"] == WU2025_PROBLEM.gains.T_star == 3.0
     exact = (Fraction(0.1) + Fraction(0.5)) / Fraction(10.0)  # (g + ḡ)/Ϝ of the stored doubles
     assert Fraction(bounds["trigger_interval_max"]) >= exact and bounds["trigger_interval_max"] - 0.06 <= 1e-6
     trigger = _records(certificate)["self_trigger.interval"]["value"]
@@ -182,7 +188,8 @@ def test_fresh_certificate_verifies(certificate, tmp_path, capsys) -> None:
     rebuilt = get_design("attitude-selftriggered").rebuild(certificate)
     assert rebuilt.conditions.conditions == () and all(c.holds for c in rebuilt.claims)
     names = {c.name for c in rebuilt.claims}
-    assert {"gains.iota", "gains.c", "bounds.trigger_interval_max", "bounds.t_max", "checks.lemma1.t_max_unproved",
+    assert {"problem", "assumptions", "gains.iota", "gains.c", "bounds.trigger_interval_max", "estimates.t_max",
+            "estimates.trigger_interval_min", "estimates.constraints_from", "checks.lemma1.t_max_unproved",
             "checks.wu2025.assumption1_graph", "checks.wu2025.assumption2_leader", "certified"} <= names
     path = write_certificate(certificate, tmp_path / "c.json")
     code, out, _ = run(["verify", str(path)], capsys)
@@ -211,11 +218,15 @@ def _check(name):
      "checks.wu2025.assumption2_leader"),
     ("checks", lambda cs: _check("wu2025.saturation")(cs).update(verdict="FAIL"), "checks.wu2025.saturation"),
     ("checks", lambda cs: cs.remove(_check("self_trigger.interval")(cs)), "checks.self_trigger.interval"),
-    ("checks", lambda cs: cs.append({"name": "wu2025.extra", "verdict": "PASS"}), "checks"),
+    ("checks", lambda cs: cs.append({"name": "wu2025.extra", "verdict": "PASS"}), "checks.wu2025.extra"),
     ("bounds", lambda b: b.update(trigger_interval_max=0.05), "bounds.trigger_interval_max"),
     ("bounds", lambda b: b.update(t_max=27078.3), "bounds.t_max"),
     ("bounds", lambda b: b.update(trigger_interval_min=0.04), "bounds.trigger_interval_min"),
-    ("bounds", lambda b: b.update(settling_time=10.0), "bounds"),
+    ("bounds", lambda b: b.update(settling_time=10.0), "bounds.settling_time"),
+    ("estimates", lambda e: e["t_max"].update(value=2000.0), "estimates.t_max"),
+    ("estimates", lambda e: e["trigger_interval_min"].update(value=0.04), "estimates.trigger_interval_min"),
+    ("estimates", lambda e: e["constraints_from"].update(reason="proved"), "estimates.constraints_from"),
+    ("estimates", lambda e: e.pop("t_max"), "estimates.t_max"),
     ("gains", lambda g: g.update(b1=8.0), "gains.b1"),
     ("gains", lambda g: g["iota"][1][0].__setitem__(0, 0.3), "gains.iota"),
     ("problem", lambda p: p["gains"].update(d21=0.03), "gains.d21"),
@@ -248,7 +259,8 @@ def test_default_run_writes_a_verified_certificate(tmp_path, capsys, monkeypatch
     monkeypatch.chdir(tmp_path)
     code, out, _ = run(["attitude-selftriggered"], capsys)
     assert code == 0 and out.startswith("certified: attitude-selftriggered.cert.json")
-    assert "sigma_min = 0.564041" in out and "NOT stated: Lemma 1 gives 27078.3 s" in out
+    assert "sigma_min = 0.564041" in out and "estimates (NOT guarantees)" in out
+    assert "t_max                   27078.3 s  Lemma 1's number" in out
     assert "(a) wu2025's Step 1" in out and "0.0600001 s" in out
     code, out, _ = run(["verify", "attitude-selftriggered.cert.json", "--json"], capsys)
     assert code == 0 and json.loads(out)["verdict"] == "VERIFIED"
@@ -261,8 +273,8 @@ def test_json_output(tmp_path, capsys) -> None:
     payload = json.loads(out)
     assert payload["status"] == "certified" and payload["certificate"] == str(cert) and payload["paper_problem"]
     assert payload["bounds"] == read_certificate(cert).bounds and payload["digest"] == read_certificate(cert).digest
-    assert payload["proved"] == {"trigger_interval_max": True, "trigger_interval_min": False, "t_max": False,
-                                 "constraints_from": False}
+    assert payload["proved"] == {"trigger_interval_max": True}
+    assert payload["estimates"] == read_certificate(cert).estimates and payload["estimates"]["t_max"]["value"] > 2.7e4
     assert payload["t_max_lemma1_unproved"]["proved"] is False and payload["simulation"]["steps"] == 20000
     assert {c["name"]: c["verdict"] for c in payload["conditions"]}["assumption1_graph"] == "holds"
 

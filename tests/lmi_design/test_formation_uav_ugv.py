@@ -151,8 +151,9 @@ def _exact_bound(C: float, D: float, m: float) -> Decimal:
 def test_estimator_bounds_against_decimal_arithmetic(certificate) -> None:
     bounds = certificate.bounds
     assert bounds == {"estimator_time_x": 2.5651, "estimator_time_y": 3.1416, "estimator_time_theta": 1.93352,
-                      "estimator_time": 3.1416, "uav_tracking_time": None, "ugv_formation_time": None,
-                      "min_distance_guarantee": None}
+                      "estimator_time": 3.1416}
+    cited = next(a for a in certificate.assumptions if a["name"] == "estimator bound from a cited lemma")
+    assert "Lemma 1" in cited["statement"] and "does not re-derive" in cited["statement"]
     record = _records(certificate)["estimator.settling_times"]["value"]
     assert record["proved"] is True and record["m"] == 2.0
     for name, C, D in (("x", 3.0, 0.5), ("y", 2.0, 0.5), ("theta", 2.2, 1.2)):
@@ -183,6 +184,9 @@ def test_theorem3_record_against_a_hand_computation(certificate) -> None:
     statement = next(a for a in certificate.assumptions if a["name"] == "ugv formation time not proved")["statement"]
     assert all(tag in statement for tag in ("(a)", "(b)", "(c)", "(d)", "(e)"))
     assert "14.344" not in json.dumps(certificate.bounds) and certificate.decision == {}
+    estimate = certificate.estimates["ugv_formation_time"]
+    assert estimate["value"] == value["t_max_unproved"] and all(tag in estimate["reason"] for tag in (
+        "(a)", "(b)", "(c)", "(d)", "(e)", "7.17222 s"))
 
 
 def test_varpi_changes_only_the_unproved_number() -> None:
@@ -198,6 +202,11 @@ def test_uav_and_collision_records(certificate) -> None:
     collision = records["collision.min_distance"]["value"]
     assert collision["min_distance_guarantee"] is None and collision["proved"] is False
     assert (collision["R_in"], collision["R_out"], collision["min_offset_distance"]) == (3.0, 6.0, 8.0)
+    # not proved: estimates, never bounds (nor nulls in bounds)
+    assert certificate.estimates["uav_tracking_time"]["value"] is None
+    assert "LaSalle" in certificate.estimates["uav_tracking_time"]["reason"]
+    assert certificate.estimates["min_distance_guarantee"]["value"] == collision["R_in"]
+    assert "not proved" in certificate.estimates["min_distance_guarantee"]["reason"]
     assert "g_i stays finite" in collision["reason"]
     names = {a["name"] for a in certificate.assumptions}
     assert {"estimator solved jointly", "uav tracking not proved", "ugv formation time not proved",
@@ -229,7 +238,8 @@ def test_fresh_certificate_verifies(certificate, tmp_path, capsys) -> None:
     rebuilt = get_design("formation-uav-ugv").rebuild(certificate)
     assert rebuilt.conditions.conditions == () and all(c.holds for c in rebuilt.claims)
     names = {c.name for c in rebuilt.claims}
-    assert {"gains.ugv.K1", "gains.uav.C", "gains.ugv.h_b", "bounds.estimator_time", "bounds.ugv_formation_time",
+    assert {"problem", "assumptions", "gains.ugv.K1", "gains.uav.C", "gains.ugv.h_b", "bounds.estimator_time",
+            "estimates.ugv_formation_time", "estimates.uav_tracking_time", "estimates.min_distance_guarantee",
             "checks.theorem3.t_max_unproved", "checks.li2025.assumption2_graph", "checks.estimator.settling_times",
             "certified"} <= names
     path = write_certificate(certificate, tmp_path / "c.json")
@@ -257,7 +267,11 @@ def _theorem3(cs):
     ("bounds", lambda b: b.update(ugv_formation_time=14.344), "bounds.ugv_formation_time"),
     ("bounds", lambda b: b.update(min_distance_guarantee=3.0), "bounds.min_distance_guarantee"),
     ("bounds", lambda b: b.update(uav_tracking_time=10.0), "bounds.uav_tracking_time"),
-    ("bounds", lambda b: b.update(settling_time=10.0), "bounds"),
+    ("bounds", lambda b: b.update(settling_time=10.0), "bounds.settling_time"),
+    ("estimates", lambda e: e["ugv_formation_time"].update(value=7.0), "estimates.ugv_formation_time"),
+    ("estimates", lambda e: e["uav_tracking_time"].update(value=10.0), "estimates.uav_tracking_time"),
+    ("estimates", lambda e: e["min_distance_guarantee"].update(reason="proved"), "estimates.min_distance_guarantee"),
+    ("estimates", lambda e: e.pop("ugv_formation_time"), "estimates.ugv_formation_time"),
     ("checks", lambda cs: _check("li2025.assumption2_graph")(cs)["value"]["values"].update(lambda_min_H=0.2),
      "checks.li2025.assumption2_graph"),
     ("checks", lambda cs: _check("li2025.assumption4_offsets")(cs)["value"]["values"].update(min_offset_distance=9.0),
@@ -269,7 +283,7 @@ def _theorem3(cs):
     ("checks", lambda cs: _check("estimator.settling_times")(cs)["value"].update(T_s=3.0),
      "checks.estimator.settling_times"),
     ("checks", lambda cs: cs.remove(_check("collision.min_distance")(cs)), "checks.collision.min_distance"),
-    ("checks", lambda cs: cs.append({"name": "li2025.extra", "verdict": "PASS"}), "checks"),
+    ("checks", lambda cs: cs.append({"name": "li2025.extra", "verdict": "PASS"}), "checks.li2025.extra"),
     ("gains", lambda g: g["ugv"].update(K1=9.0), "gains.ugv.K1"),
     ("gains", lambda g: g["uav"]["C"].__setitem__(1, 2.5), "gains.uav.C"),
     ("gains", lambda g: g["ugv"].update(h_a=6.0), "gains.ugv.h_a"),
@@ -302,7 +316,8 @@ def test_default_run_writes_a_verified_certificate(tmp_path, capsys, monkeypatch
     code, out, _ = run(["formation-uav-ugv"], capsys)
     assert code == 0 and out.startswith("certified: formation-uav-ugv.cert.json")
     assert "lambda_min_H = 0.130568" in out and "3.1416 s  proved" in out
-    assert "NOT stated: Theorem 3 gives 14.3444 s" in out and "printed formula 7.17222 s" in out
+    assert "estimates (NOT guarantees)" in out and "ugv_formation_time     14.3444 s  Theorem 3's time" in out
+    assert "printed formula 7.17222 s" in out
     assert "(a) ζ of (63)" in out and "Theorem 2 is asymptotic" in out
     code, out, _ = run(["verify", "formation-uav-ugv.cert.json", "--json"], capsys)
     assert code == 0 and json.loads(out)["verdict"] == "VERIFIED"
@@ -316,8 +331,8 @@ def test_json_output(tmp_path, capsys) -> None:
     assert payload["status"] == "certified" and payload["certificate"] == str(cert) and payload["paper_problem"]
     assert payload["bounds"] == read_certificate(cert).bounds and payload["digest"] == read_certificate(cert).digest
     assert payload["proved"] == {"estimator_time_x": True, "estimator_time_y": True, "estimator_time_theta": True,
-                                 "estimator_time": True, "uav_tracking_time": False, "ugv_formation_time": False,
-                                 "min_distance_guarantee": False}
+                                 "estimator_time": True}
+    assert payload["estimates"] == read_certificate(cert).estimates
     assert payload["theorem3_unproved"]["proved"] is False and payload["simulation"]["steps"] == 30000
     assert {c["name"]: c["verdict"] for c in payload["conditions"]}["assumption4_offsets"] == "holds"
 
