@@ -26,9 +26,17 @@ from typing import Any
 
 import numpy as np
 
+from stability._checks import real_array
 from stability.errors import DimensionError, GraphError, SpecError
+from stability.limits import check_size
 
-__all__ = ["Network", "agent_label"]
+__all__ = ["Network", "agent_label", "WEIGHT_LIMIT"]
+
+#: Largest ``|a_ij|`` and largest degree ``Σ_j |a_ij|`` of a network.  The Laplacian's entries are
+#: then at most 1e100 and a product of two of them (``L11²``, ``L ⊗ BG``, an eigen-solver's
+#: rotation) at most ``N·1e200``, finite in float64 (1.8e308) for any ``N`` within ``max_agents``;
+#: two symmetric weights of 1e308 made ``L`` overflow to a singular matrix instead (issue 19, F17).
+WEIGHT_LIMIT = 1e100
 
 
 def agent_label(index: int, n_followers: int) -> str:
@@ -55,13 +63,13 @@ def _count(value: Any, field: str, minimum: int) -> int:
 
 def _square_float(matrix: Any, field: str) -> np.ndarray:
     """Return a fresh float64 copy of a real square matrix."""
-    arr = np.asarray(matrix)
-    if arr.dtype.kind == "c":
-        raise SpecError(field, f"expected real entries, got dtype {arr.dtype}")
-    try:
-        arr = np.array(arr, dtype=np.float64, copy=True)
-    except (TypeError, ValueError) as exc:
-        raise SpecError(field, f"expected a real numeric matrix ({exc})") from None
+    if isinstance(matrix, np.ndarray) and matrix.dtype.kind == "c":
+        raise SpecError(field, f"expected real entries, got dtype {matrix.dtype}")
+    if isinstance(matrix, np.ndarray) and matrix.dtype.kind in "fiu":
+        arr = np.array(matrix, dtype=np.float64, copy=True)
+    else:
+        # lists (configs) and object arrays are read strictly: numpy would make true or "1" a weight of 1
+        arr = real_array(matrix, field, (None, None))
     if arr.ndim != 2 or arr.shape[0] != arr.shape[1]:
         raise DimensionError(field, f"expected a square N×N matrix, got shape {arr.shape}")
     return arr
@@ -84,7 +92,25 @@ def _real_weight(value: Any, field: str) -> float:
     w = float(value)
     if not np.isfinite(w) or w == 0.0:
         raise SpecError(field, f"expected a finite nonzero weight, got {w!r}")
+    if abs(w) > WEIGHT_LIMIT:
+        raise SpecError(field, f"weight {w:g} is too large (|w| ≤ {WEIGHT_LIMIT:g} keeps the Laplacian and its "
+                               "products finite in float64)")
     return w
+
+
+def _check_degrees(a: np.ndarray, n_followers: int, field: str) -> None:
+    """Every degree ``Σ_j |a_ij|`` at most :data:`WEIGHT_LIMIT` (entries already are), naming the agent."""
+    degrees = np.abs(a).sum(axis=1)
+    big = np.flatnonzero(degrees > WEIGHT_LIMIT)
+    if big.size:
+        i = int(big[0])
+        raise SpecError(field, f"{agent_label(i, n_followers)} has degree Σ|a_ij| = {degrees[i]:g}, too large "
+                               f"(≤ {WEIGHT_LIMIT:g} keeps the Laplacian and its products finite in float64)")
+
+
+def _check_agents(n_followers: int, n_leaders: int, field: str) -> None:
+    # before anything N×N is allocated: followers = 1e9 asked numpy for 6.94 EiB
+    check_size(n_followers + n_leaders, "max_agents", field, "agents (followers + leaders)")
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,6 +163,7 @@ class Network:
                 f"expected {n}×{n} (n_followers + n_leaders = {nf} + {nl}), "
                 f"got {a.shape[0]}×{a.shape[1]}",
             )
+        _check_agents(nf, nl, "adjacency")
         bad = np.argwhere(~np.isfinite(a))
         if bad.size:
             i, j = bad[0]
@@ -145,6 +172,16 @@ class Network:
                 f"expected finite entries, got a[{i + 1}][{j + 1}] = {a[i, j]} "
                 f"({agent_label(i, nf)} receiving from {agent_label(j, nf)})",
             )
+        big = np.argwhere(np.abs(a) > WEIGHT_LIMIT)
+        if big.size:
+            i, j = big[0]
+            raise SpecError(
+                "adjacency",
+                f"weight a[{i + 1}][{j + 1}] = {a[i, j]:g} ({agent_label(i, nf)} receiving from "
+                f"{agent_label(j, nf)}) is too large (|w| ≤ {WEIGHT_LIMIT:g} keeps the Laplacian and its "
+                "products finite in float64)",
+            )
+        _check_degrees(a, nf, "adjacency")
         loops = np.flatnonzero(np.diag(a))
         if loops.size:
             raise GraphError(
@@ -196,9 +233,14 @@ class Network:
         Raises
         ------
         SpecError
-            On a malformed edge, an id out of range, a self-loop, a zero or
-            non-finite weight, or a duplicate edge (the message gives
-            ``edges[k]`` with the 0-based index and the offending value).
+            On a malformed edge, an id out of range, a self-loop, a zero,
+            non-finite or too large weight (``|w| > WEIGHT_LIMIT``), or a
+            duplicate edge (the message gives ``edges[k]`` with the 0-based
+            index and the offending value); a degree above ``WEIGHT_LIMIT``
+            (field ``edges``, naming the agent).
+        LimitError
+            More agents than ``max_agents`` (:mod:`stability.limits`), before
+            the ``N×N`` adjacency is allocated.
         GraphError
             If an edge makes a leader receive.
 
@@ -210,6 +252,7 @@ class Network:
         """
         nf = _count(n_followers, "n_followers", 1)
         nl = _count(n_leaders, "n_leaders", 0)
+        _check_agents(nf, nl, "n_followers + n_leaders")
         n = nf + nl
         a = np.zeros((n, n))
         seen: dict[tuple[int, int], int] = {}
@@ -245,6 +288,7 @@ class Network:
                 )
             seen[i, j] = k
             a[i, j] = w
+        _check_degrees(a, nf, "edges")
         return cls(a, n_followers=nf, n_leaders=nl)
 
     @classmethod

@@ -31,7 +31,6 @@ with the leaders, ``C(2)`` (``Y_i = -1``) is antagonistic to them.
 from __future__ import annotations
 
 import numbers
-import tomllib
 from collections import deque
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -42,6 +41,7 @@ import numpy as np
 from stability._checks import prefixed, readonly
 from stability.balance import apply_gauge, structural_balance
 from stability.errors import DimensionError, GraphError, SpecError
+from stability.limits import check_size, parse_toml
 from stability.network import Network, agent_label
 
 __all__ = [
@@ -364,6 +364,10 @@ def load_topologies(text_or_mapping: str | Mapping[str, Any]) -> SwitchingTopolo
     SpecError
         On invalid TOML, a missing or unknown key, or a malformed value; the
         message names the field, e.g. ``topology[1].edges[3]`` (0-based).
+    LimitError
+        More agents than ``max_agents`` (field ``followers``) or topologies
+        than ``max_topologies`` (field ``topology``), checked before any
+        topology is built (:mod:`stability.limits`).
     GraphError
         If a topology fails a check of :class:`SwitchingTopologies`.
 
@@ -379,10 +383,8 @@ def load_topologies(text_or_mapping: str | Mapping[str, Any]) -> SwitchingTopolo
     stability.errors.SpecError: leader: unknown key; expected keys ['followers', ...]
     """
     if isinstance(text_or_mapping, str):
-        try:
-            data: Any = tomllib.loads(text_or_mapping)
-        except tomllib.TOMLDecodeError as exc:
-            raise SpecError("toml", f"expected valid TOML, got a parse error: {exc}") from None
+        # the bounded reader (depth, digits, magnitude, non-finite), as for every config
+        data: Any = parse_toml(text_or_mapping, what="toml")
     else:
         data = text_or_mapping
     if not isinstance(data, Mapping):
@@ -398,10 +400,14 @@ def load_topologies(text_or_mapping: str | Mapping[str, Any]) -> SwitchingTopolo
         v = data[key]
         if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < 1:
             raise SpecError(key, f"expected an integer >= 1, got {v!r}")
+    # Sizes before any topology is built: each costs N×N (followers = 1e9 asked for 6.94 EiB) and
+    # the analysis repeats eigen-solves per topology.
+    check_size(data["followers"] + data["leaders"], "max_agents", "followers", "agents (followers + leaders)")
     tops = data["topology"]
     if isinstance(tops, (str, bytes, Mapping)) or not isinstance(tops, Sequence) or not tops:
         raise SpecError("topology", "expected a non-empty list of tables ([[topology]]), got "
                         f"{tops!r}")
+    check_size(len(tops), "max_topologies", "topology", "topologies")
     nets, names = [], []
     for t, top in enumerate(tops):
         where = f"topology[{t}]"

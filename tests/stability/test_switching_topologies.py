@@ -59,7 +59,7 @@ def test_roundtrip_and_names():
 
 
 @pytest.mark.parametrize(("data", "error", "pattern"), [
-    ("followers = [", SpecError, r"^toml: expected valid TOML"),
+    ("followers = [", SpecError, r"^toml: invalid TOML"),  # the bounded reader stability.limits.parse_toml
     ({"followers": 1, "leaders": 1, "topology": [], "extra": 1}, SpecError, r"^extra: unknown key"),
     ({"followers": 1, "topology": [{"edges": []}]}, SpecError, r"^leaders: missing"),
     ({"followers": 0, "leaders": 1, "topology": [{"edges": []}]}, SpecError,
