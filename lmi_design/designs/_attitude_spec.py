@@ -20,6 +20,7 @@ from typing import Any, Mapping
 
 from lmi_design.designs._common import check_keys, fixed_grid
 from stability.errors import GraphError, SpecError
+from stability.limits import check_size
 from stability.wu2025_problem import WU2025_PROBLEM, AttitudeProblem
 
 __all__ = ["AttitudeSelftriggeredSpec", "AttitudeSimulation", "gains_from_problem"]
@@ -126,10 +127,18 @@ class AttitudeSelftriggeredSpec:
         """
         check_keys(config, set(_PROBLEM_SECTIONS) | {"simulation"}, "")
         simulation = AttitudeSimulation.from_dict(config.get("simulation", {}))
+        graph = config.get("graph", {})
+        for key in ("pinning", "adjacency"):  # N + 1 agents, checked before anything N×N is read or built
+            if isinstance(graph, Mapping) and isinstance(graph.get(key), (list, tuple)):
+                check_size(len(graph[key]) + 1, "max_agents", f"graph.{key}", "agents (followers + the leader)")
         try:
             problem = AttitudeProblem.from_dict({k: v for k, v in config.items() if k != "simulation"})
         except GraphError as exc:  # the problem's message names the agents, not the section
             raise GraphError(f"graph: {exc}") from None
+        except SpecError as exc:  # the Network's own checks (a weight or degree too large) name "adjacency"
+            if exc.field == "adjacency":
+                raise exc.renamed("graph.adjacency") from None
+            raise
         return cls(problem, simulation)
 
     def to_dict(self) -> dict:

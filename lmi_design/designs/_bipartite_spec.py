@@ -8,15 +8,14 @@ runs the closed loop; it is not part of the guarantee.
 
 from __future__ import annotations
 
-import math
-import tomllib
+import tomllib  # noqa: F401  (the examples read the embedded config with it)
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
-import numpy as np
-
 from lmi_design.designs._common import prefixed
+from stability._checks import finite_number, nested_floats, real_array
 from stability.errors import DimensionError, GraphError, SpecError
+from stability.limits import parse_toml
 from stability.kang2025_theorem import BipartiteControlParameters
 from stability.switching_topologies import KANG2025_TOPOLOGIES, SwitchingTopologies, load_topologies
 
@@ -53,7 +52,7 @@ class SimulationSetup:
     >>> SimulationSetup.from_dict({"p0": [[0.0, 1.0]]}, n_followers=8, n_leaders=4)
     Traceback (most recent call last):
     ...
-    stability.errors.DimensionError: simulation.p0: expected shape (12, n) (one row per agent, followers first), got (1, 2)
+    stability.errors.DimensionError: simulation.p0: expected 12 rows (one row per agent, followers first), got 1
     """
 
     t_end: float | None = None
@@ -75,11 +74,7 @@ class SimulationSetup:
         values: dict[str, Any] = {}
         for key in ("t_end", "dt", "regularisation"):
             if key in table:
-                value = table[key]
-                if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-                        or value <= 0:
-                    raise SpecError(f"simulation.{key}", f"expected a finite number > 0, got {value!r}")
-                values[key] = float(value)
+                values[key] = finite_number(table[key], f"simulation.{key}", low=0.0)
         n = None
         for key, rows, what in (("p0", n_followers + n_leaders, "one row per agent, followers first"),
                                 ("v0", n_followers + n_leaders, "one row per agent, followers first"),
@@ -87,19 +82,13 @@ class SimulationSetup:
                                 ("frequency", n_followers, "one row per follower")):
             if key not in table:
                 continue
-            try:
-                array = np.array(table[key], dtype=float)
-            except (TypeError, ValueError):
-                raise SpecError(f"simulation.{key}", f"expected a table of numbers, got {table[key]!r}") from None
-            if array.ndim != 2 or array.shape[0] != rows or (n is not None and array.shape[1] != n):
-                raise DimensionError(f"simulation.{key}",
-                                     f"expected shape ({rows}, {n if n is not None else 'n'}) ({what}), got {array.shape}")
+            # strict (no bool or string coerced), the coordinates bounded like a state dimension
+            array = real_array(table[key], f"simulation.{key}", (rows, n), limit=("max_states", "coordinates"),
+                               why=f" ({what})")
             if array.shape[1] < 2:
                 raise DimensionError(f"simulation.{key}", f"expected at least 2 coordinates (g uses p_iy), got {array.shape[1]}")
-            if not np.isfinite(array).all():
-                raise SpecError(f"simulation.{key}", "expected finite values, found NaN or inf")
             n = array.shape[1]
-            values[key] = tuple(tuple(float(x) for x in row) for row in array)
+            values[key] = nested_floats(array)
         return cls(**values)
 
     def to_dict(self) -> dict:
@@ -184,6 +173,11 @@ class BipartiteSwitchingSpec:
             raise prefixed(exc, "parameters") from None
         simulation = SimulationSetup.from_dict(config.get("simulation", {}), n_followers=topologies.n_followers,
                                                n_leaders=topologies.n_leaders)
+        horizon = simulation.t_end if simulation.t_end is not None else 3 * params.dwell_time
+        if simulation.dt is not None and simulation.dt > horizon:
+            raise SpecError("simulation.dt", f"expected a step ≤ the horizon t_end = {horizon:g}"
+                                             f"{'' if simulation.t_end is not None else ' (three dwell intervals)'}, "
+                                             f"got {simulation.dt:g}")
         return cls(topologies, params, simulation)
 
     def to_dict(self) -> dict:
@@ -220,10 +214,8 @@ def spec_from_config(config: Mapping[str, Any], *, topologies_text: str | None =
     """
     config = dict(config)
     if topologies_text is not None:
-        try:
-            config["topologies"] = tomllib.loads(topologies_text)
-        except tomllib.TOMLDecodeError as exc:
-            raise SpecError("--topologies", f"invalid TOML ({exc})") from None
+        # the bounded reader (depth, digits, magnitude, non-finite), as for the config itself
+        config["topologies"] = parse_toml(topologies_text, what="--topologies")
     if dwell_time is not None:
         parameters = config.get("parameters")
         if not isinstance(parameters, Mapping):

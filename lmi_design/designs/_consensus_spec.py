@@ -21,8 +21,9 @@ from typing import Any, Mapping
 import numpy as np
 
 from lmi_design.designs._common import check_keys, prefixed
-from stability._checks import finite_number
+from stability._checks import finite_number, real_array
 from stability.errors import DimensionError, GraphError, SpecError
+from stability.limits import check_size
 from stability.network import Network, agent_label
 from stability.xiong2025_conditions import theorem1_observer_gains
 from stability.xiong2025_leader import ArmParameters, leader_bounds
@@ -49,19 +50,9 @@ _PAPER_FOLLOWERS = 5
 _ORDER = 3  # the arm's state channels: angle, speed, current
 
 
-def _table(value: Any, name: str, shape: tuple[int, ...], what: str) -> np.ndarray:
-    try:
-        array = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise SpecError(name, f"expected a table of numbers {what}, got {value!r}") from None
-    if array.shape != shape:
-        shown = "×".join(str(s) for s in shape) if len(shape) > 1 else f"{shape[0]} entries"
-        got = "×".join(str(s) for s in array.shape) if array.ndim != 1 else f"{array.shape[0]}"
-        got = got or "a scalar"
-        raise DimensionError(name, f"expected {shown} {what}, got {got}")
-    if not np.isfinite(array).all():
-        raise SpecError(name, "expected finite values, found NaN or inf")
-    return array
+def _table(value: Any, name: str, shape: tuple[int | None, ...], what: str) -> np.ndarray:
+    # strict (stability._checks.real_array): no bool or string coerced, the entry named
+    return real_array(value, name, shape, why=f" {what}")
 
 
 def _tuples(array: np.ndarray) -> tuple:
@@ -178,7 +169,7 @@ class ConsensusSimulation:
     >>> ConsensusSimulation.from_dict({"scales": [0.1]}, n_followers=5)
     Traceback (most recent call last):
     ...
-    stability.errors.DimensionError: simulation.scales: expected 5 entries (one per follower), got 1
+    stability.errors.DimensionError: simulation.scales: expected 5 numbers (one per follower), got 1
     """
 
     t_end: float | None = None
@@ -196,6 +187,9 @@ class ConsensusSimulation:
         for key in ("t_end", "dt", "dt_observer"):
             if key in table:
                 values[key] = finite_number(table[key], f"simulation.{key}", low=0.0)
+        for key in ("dt", "dt_observer"):
+            if key in values and "t_end" in values and values[key] > values["t_end"]:
+                raise SpecError(f"simulation.{key}", f"expected a step ≤ t_end = {values['t_end']:g}, got {values[key]:g}")
         if "dt" in values and "dt_observer" in values:
             ratio = values["dt"] / (2.0 * values["dt_observer"])
             if ratio < 0.5 or abs(ratio - round(ratio)) > 1e-6 * ratio:
@@ -231,8 +225,11 @@ def _graph(table: Any) -> tuple[np.ndarray, np.ndarray, Network]:
         raw = table["adjacency"]
         if isinstance(raw, (list, tuple)) and not raw:
             raise DimensionError("graph.adjacency", "expected N×N with N ≥ 1 followers, got an empty table")
-        rows = len(raw) if isinstance(raw, (list, tuple)) else 1
-        a = _table(raw, "graph.adjacency", (rows, rows), "(N×N, N the number of followers)")
+        if isinstance(raw, (list, tuple)):  # before anything N×N is read or built
+            check_size(len(raw) + 1, "max_agents", "graph.adjacency", "agents (followers + the leader)")
+        a = _table(raw, "graph.adjacency", (None, None), "(N×N, N the number of followers)")
+        if a.shape[0] != a.shape[1]:
+            raise DimensionError("graph.adjacency", f"expected N×N (N the number of followers), got {a.shape[0]}×{a.shape[1]}")
     else:
         a = np.array(paper[:_PAPER_FOLLOWERS, :_PAPER_FOLLOWERS])
     n = a.shape[0]
@@ -262,7 +259,10 @@ def _graph(table: Any) -> tuple[np.ndarray, np.ndarray, Network]:
                                            f"({agent_label(i, n)} and {agent_label(j, n)})")
     full = np.zeros((n + 1, n + 1))
     full[:n, :n], full[:n, n] = a, b
-    network = Network(full, n_followers=n, n_leaders=1)
+    try:
+        network = Network(full, n_followers=n, n_leaders=1)
+    except SpecError as exc:  # a weight or degree past WEIGHT_LIMIT, named a[i][j] in the message
+        raise prefixed(exc, "graph") from None
     try:
         leader_gain_matrix(network)  # names a follower the leader does not reach
     except GraphError as exc:

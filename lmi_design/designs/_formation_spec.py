@@ -136,6 +136,10 @@ class FormationUavUgvSpec:
             problem = LiProblem.from_dict({k: v for k, v in config.items() if k != "simulation"})
         except GraphError as exc:  # the problem's message names the agents, not the section
             raise GraphError(f"graph: {exc}") from None
+        except SpecError as exc:  # the Network's own checks (a weight or degree too large) name "adjacency"
+            if exc.field == "adjacency":
+                raise exc.renamed("graph.adjacency") from None
+            raise
         return cls(problem, simulation)
 
     def to_dict(self) -> dict:
