@@ -28,7 +28,7 @@ from fractions import Fraction
 import numpy as np
 
 from lmi_design._exact import as_rational, rational_identity, rational_zeros
-from lmi_design.lkf import DelaySystem, InputBound, NormBoundedUncertainty, real_matrix
+from lmi_design.lkf import DelaySystem, InputBound, NormBoundedUncertainty, check_scales, real_matrix
 from stability.errors import DimensionError, SpecError
 from stability.network import Network
 
@@ -51,6 +51,15 @@ class ContainmentPlant:
         State delay in the nonlinearity and transmission delay (> 0).
     network : Network
         Followers first, then leaders; Assumption 1 (every follower reached by a leader) is checked.
+
+    Raises
+    ------
+    SpecError
+        Naming the field and entry (``system.A[0][1]: expected a number, got false``); a delay or an
+        entry past the scale rule of :func:`lmi_design.lkf.check_scales` (``τ·|a| ≤ 1e50``, ``|F| ≤
+        1e50``: the closed loop's LKF must stay finite in float64).
+    DimensionError
+        Shapes that do not fit together.
 
     Examples
     --------
@@ -92,6 +101,10 @@ class ContainmentPlant:
         for field, value in (("delays.tau1", self.tau1), ("delays.tau2", self.tau2)):
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < np.inf:
                 raise SpecError(field, f"expected a finite delay > 0, got {value!r}")
+        # the LKF of the closed loop multiplies these by the delays and squares F1, F2, ℓ (lkf.check_scales)
+        check_scales([("delays.tau1", float(self.tau1)), ("delays.tau2", float(self.tau2))],
+                     [("system.A", A), ("system.B", B), ("system.C", C), ("system.D", D), ("uncertainty.E", E)],
+                     [("uncertainty.F1", F1), ("uncertainty.F2", F2), ("nonlinearity.lipschitz", np.array(float(self.lipschitz)))])
         if not isinstance(self.network, Network):
             raise SpecError("network", f"expected a Network, got {type(self.network).__name__}")
         if self.network.n_leaders < 1:

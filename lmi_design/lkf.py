@@ -48,6 +48,8 @@ __all__ = [
     "lyapunov_terms",
     "multiplier_matrix",
     "exp_lower_bound",
+    "check_scales",
+    "LKF_SCALE",
     "INEQUALITIES",
 ]
 
@@ -217,16 +219,54 @@ def _sci(value: Fraction) -> str:
         return f"{'-' if value < 0 else ''}{10 ** (exponent - whole):.6g}e+{whole}"
 
 
-def _check_scales(system: "DelaySystem") -> None:
-    """The scale rule of :class:`DelaySystem` (see its docstring); the error names the delay or the entry."""
-    for i, h in enumerate(system.delays):
+def check_scales(delays: Sequence[tuple[str, float]], in_xdot: Sequence[tuple[str, np.ndarray]],
+                 squared: Sequence[tuple[str, np.ndarray]] = ()) -> None:
+    """The scale rule of :class:`DelaySystem` on named data; the error names the delay or the entry.
+
+    Parameters
+    ----------
+    delays : sequence of (field, h)
+        Each ``h`` must lie in ``[1/LKF_SCALE, LKF_SCALE]``.
+    in_xdot : sequence of (field, matrix)
+        Matrices of ``ẋ`` (multiplied by ``h`` in the double-integral term): ``h_max·|a| ≤ LKF_SCALE``.
+    squared : sequence of (field, matrix)
+        Matrices the S-procedure squares: ``|f| ≤ LKF_SCALE``.
+
+    Examples
+    --------
+    >>> check_scales([("delays.tau2", 0.35)], [("system.A", np.array([[-1.0, 1e51]]))])
+    Traceback (most recent call last):
+    ...
+    stability.errors.SpecError: system.A[0][1]: 1e+51 in magnitude is too large for the delay h = 0.35 (delays.tau2) (the LKF forms h·|a| = 3.5e+50, which must stay ≤ 1e+50 for its products to be finite in float64)
+    """
+    for field, h in delays:
         if h > LKF_SCALE:
-            raise SpecError(f"system.h[{i}]", f"{h:g} is too large (the LKF forms h² and h·A; h ≤ {LKF_SCALE:g} keeps "
-                                              "its products finite in float64)")
+            raise SpecError(field, f"{h:g} is too large (the LKF forms h² and h·A; h ≤ {LKF_SCALE:g} keeps "
+                                   "its products finite in float64)")
         if h < 1 / LKF_SCALE:
-            raise SpecError(f"system.h[{i}]", f"{h:g} is too small (the LKF forms 1/h; h ≥ {1 / LKF_SCALE:g} keeps "
-                                              "its products finite in float64)")
-    h_max = Fraction(max(system.delays))
+            raise SpecError(field, f"{h:g} is too small (the LKF forms 1/h; h ≥ {1 / LKF_SCALE:g} keeps "
+                                   "its products finite in float64)")
+    if not delays:
+        return
+    h_field, h = max(delays, key=lambda item: item[1])
+    h_max = Fraction(h)
+    for field, matrix in in_xdot:
+        largest, index = _largest_entry(matrix)
+        if h_max * largest > _SCALE:
+            raise SpecError(field + "".join(f"[{k}]" for k in index),
+                            f"{_sci(largest)} in magnitude is too large for the delay h = {h:g} ({h_field}) (the LKF "
+                            f"forms h·|a| = {_sci(h_max * largest)}, which must stay ≤ {LKF_SCALE:g} for its products "
+                            "to be finite in float64)")
+    for field, matrix in squared:
+        largest, index = _largest_entry(matrix)
+        if largest > _SCALE:
+            raise SpecError(field + "".join(f"[{k}]" for k in index),
+                            f"{_sci(largest)} in magnitude is too large (the S-procedure squares it; |f| ≤ {LKF_SCALE:g} "
+                            "keeps its products finite in float64)")
+
+
+def _check_scales(system: "DelaySystem") -> None:
+    """:func:`check_scales` on the data of ``system``."""
     # the rows of ẋ = e_ẋ ζ, which the double-integral term multiplies by h²
     in_xdot = [("system.A", system.A0)] + [(f"system.Ad[{i}]", a) for i, a in enumerate(system.A_delayed)]
     # the S-procedure's qᵀq terms, squares of these entries
@@ -242,19 +282,7 @@ def _check_scales(system: "DelaySystem") -> None:
         squared += [("input.G0", bound.G0)] + [(f"input.G_delayed[{i}]", g) for i, g in enumerate(bound.G_delayed)]
     if system.disturbance is not None:
         in_xdot.append(("disturbance.Bd", system.disturbance))
-    for field, matrix in in_xdot:
-        largest, index = _largest_entry(matrix)
-        if h_max * largest > _SCALE:
-            raise SpecError(field + "".join(f"[{k}]" for k in index),
-                            f"{_sci(largest)} in magnitude is too large for the delay h = {float(h_max):g} (the LKF forms "
-                            f"h·|a| = {_sci(h_max * largest)}, which must stay ≤ {LKF_SCALE:g} for its products "
-                            "to be finite in float64)")
-    for field, matrix in squared:
-        largest, index = _largest_entry(matrix)
-        if largest > _SCALE:
-            raise SpecError(field + "".join(f"[{k}]" for k in index),
-                            f"{_sci(largest)} in magnitude is too large (the S-procedure squares it; |f| ≤ {LKF_SCALE:g} "
-                            "keeps its products finite in float64)")
+    check_scales([(f"system.h[{i}]", h) for i, h in enumerate(system.delays)], in_xdot, squared)
 
 
 @dataclass(frozen=True)

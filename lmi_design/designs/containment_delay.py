@@ -35,7 +35,9 @@ from lmi_design.containment_synthesis import gain_step_conditions, nominal_gains
 from lmi_design.lkf import BlockStructure, LKFChoice, build_lkf_conditions, lyapunov_matrix, lyapunov_terms
 from lmi_design.registry import Claim, DesignEntry, Rebuilt
 from lmi_design.solve import DEFAULT_SOLVER, SOLVERS, solve_conditions
+from stability._checks import nested_floats, prefixed, real_array
 from stability.errors import InfeasibleError, SpecError
+from stability.limits import check_size
 from stability.network import Network
 
 __all__ = [
@@ -187,6 +189,8 @@ class SimulationSetup:
         _number(self.t_end, "simulation.t_end", low=0.0, strict=True)
         if self.dt is not None:
             _number(self.dt, "simulation.dt", low=0.0, strict=True)
+            if self.dt > self.t_end:
+                raise SpecError("simulation.dt", f"expected a step ≤ t_end = {self.t_end:g}, got {self.dt:g}")
         if self.uncertainty not in ("paper", "none"):
             raise SpecError("simulation.uncertainty", f"expected 'paper' or 'none', got {self.uncertainty!r}")
         if self.observer not in ("paper", "nominal"):
@@ -198,7 +202,11 @@ def _network(config: Mapping[str, Any]) -> Network:
     for field_name, value in (("network.followers", followers), ("network.leaders", leaders)):
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
             raise SpecError(field_name, f"expected an integer ≥ 1, got {value!r}")
-    return Network.from_edges(config["edges"], n_followers=followers, n_leaders=leaders)
+    check_size(followers + leaders, "max_agents", "network.followers", "agents (followers + leaders)")
+    try:
+        return Network.from_edges(config["edges"], n_followers=followers, n_leaders=leaders)
+    except SpecError as exc:  # edges[k] is network.edges[k] in the config
+        raise prefixed(exc, "network") from None
 
 
 @dataclass(frozen=True)
@@ -234,15 +242,26 @@ class ContainmentDelaySpec:
                 if key not in config[section]:
                     raise SpecError(f"{section}.{key}", "missing")
         nonlinearity = Nonlinearity(**config.get("nonlinearity", {}))
-        network = _network(config["network"])
         system, unc, delays = config["system"], config["uncertainty"], config["delays"]
-        plant = ContainmentPlant(A=system["A"], B=system["B"], C=system["C"], D=system["D"], E=unc["E"],
+        # Sizes first, before anything that grows with them: the agent's states, the agents, and the
+        # closed loop's 2·M·n states, which every LKF matrix of the design has (squared, exact).
+        A = real_array(system["A"], "system.A", (None, None), square=True, limit=("max_states", "states"))
+        network = _network(config["network"])
+        check_size(2 * network.n_followers * A.shape[0], "max_states", "network.followers",
+                   "closed-loop states (2 × followers × n)")
+        plant = ContainmentPlant(A=A, B=system["B"], C=system["C"], D=system["D"], E=unc["E"],
                                  F1=unc["F1"], F2=unc["F2"], lipschitz=nonlinearity.lipschitz,
                                  tau1=delays["tau1"], tau2=delays["tau2"], network=network)
         options = DesignOptions(**config.get("design", {}))
         if options.G1 is not None:
             closed_loop(plant, options.G1, options.G2)  # dimension check of the fixed gains, naming gains.G1/G2
         simulation = SimulationSetup(**config.get("simulation", {}))
+        # The initial histories' shapes are known only now: check them here, not after the solve.
+        shapes = {"x0": ((network.n_agents, plant.n), " (one row per agent, followers first)"),
+                  "phi0": ((plant.M, plant.n), " (one observer row per follower)")}
+        simulation = replace(simulation, **{
+            key: nested_floats(real_array(getattr(simulation, key), f"simulation.{key}", shape, why=why))
+            for key, (shape, why) in shapes.items() if getattr(simulation, key) is not None})
         edges = tuple((int(r), int(s), float(w)) for r, s, w in config["network"]["edges"])
         return cls(plant, nonlinearity, options, simulation, edges)
 
