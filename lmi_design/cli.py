@@ -229,13 +229,20 @@ def _probe_writable(flag: str, path: Path, folder: Path) -> None:
     os.unlink(name)
 
 
+def _given_path(flag: str, given: str | None, default: str) -> Path:
+    if given is not None and not given.strip():
+        # Path("") is "." (the working folder): refused as such it would read "--out .: is a directory".
+        raise _BadInput(f"{flag}: expected a path, got {given!r}")
+    return Path(given if given is not None else default)
+
+
 def _out_file(flag: str, given: str | None, default: str) -> Path:
     """The certificate path of ``flag`` (``default`` when not given), checked before any work.
 
     A directory, a special file (a rename would replace it), a missing or unwritable folder: exit 2
     at once, instead of a traceback after a design that may have run for minutes.
     """
-    path = Path(given if given is not None else default)
+    path = _given_path(flag, given, default)
     try:
         if path.is_dir():
             raise _BadInput(f"{flag} {path}: is a directory (expected the path of a file)")
@@ -256,7 +263,7 @@ def _out_folder(flag: str, given: str | None, default: str) -> Path:
 
     An existing folder must accept new files; a new one needs an existing, writable parent.
     """
-    path = Path(given if given is not None else default)
+    path = _given_path(flag, given, default)
     try:
         if path.exists():
             if not path.is_dir():

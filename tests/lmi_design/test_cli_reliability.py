@@ -263,6 +263,13 @@ def test_f10_folder_outputs(certificate, tmp_path, capsys, no_design) -> None:
     assert entries(tmp_path) == ["plain"]
 
 
+@pytest.mark.parametrize("command", [["delay-stability"], ["delay-stability", "--max-delay", "--compare"],
+                                     ["simulate", "c.json"]], ids=lambda c: "-".join(c))
+def test_f10_an_empty_out_is_not_the_working_folder(capsys, no_design, command) -> None:
+    code, _, err = run([*command, "--out", ""], capsys)
+    assert code == 2 and one_line(err) == "design-gains: error: --out: expected a path, got ''"
+
+
 def test_f10_t_end_is_checked_before_the_certificate_is_read(tmp_path, capsys) -> None:
     code, _, err = run(["simulate", str(tmp_path / "missing.json"), "--t-end", "-1"], capsys)
     assert code == 2 and "--t-end: expected a finite number > 0, got -1.0" in one_line(err)
