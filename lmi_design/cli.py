@@ -225,8 +225,10 @@ def _probe_writable(flag: str, path: Path, folder: Path) -> None:
         handle, name = tempfile.mkstemp(prefix=".design-gains-check.", dir=folder)
     except OSError as exc:
         raise _BadInput(f"{flag} {path}: cannot create files in {folder} ({exc.strerror or exc})") from None
-    os.close(handle)
-    os.unlink(name)
+    try:
+        os.close(handle)
+    finally:
+        os.unlink(name)
 
 
 def _given_path(flag: str, given: str | None, default: str) -> Path:
