@@ -53,6 +53,9 @@ _SETTLE_FRACTION = 1e-3  # "settled": segment norm below this fraction of the in
 _HORIZON_FACTOR = 20.0
 _MAX_HORIZON_FACTOR = 500.0
 _MAX_STEPS = 100_000
+#: The check holding the exact delay margin (lmi_design.designs.delay_stability.MARGIN_CHECK; sims does not
+#: import lmi_design).
+MARGIN_CHECK = "certified delay below exact margin"
 
 
 @dataclass(frozen=True)
@@ -198,7 +201,9 @@ def simulate_certificate(
     ----------
     certificate : lmi_design.certificate.Certificate
         Or any object with ``design``, ``problem``, ``digest`` (and
-        optionally ``bounds``) attributes.
+        optionally ``bounds`` and ``checks``) attributes. ``certified_delay``
+        is copied from the bounds, ``exact_delay_margin`` from the check
+        :data:`MARGIN_CHECK` (``null`` when no crossing exists).
     dt, t_end : float, optional
         Step and horizon; defaults in the module documentation.
     x0 : array_like, optional
@@ -267,9 +272,12 @@ def simulate_certificate(
                                    "(H = 0, w = 0) was simulated")
     metrics.update(_summary(trajectory, state, delays))
     bounds = getattr(certificate, "bounds", None) or {}
-    for key in ("certified_delay", "exact_delay_margin"):
-        if key in bounds:
-            metrics[key] = bounds[key]
+    if "certified_delay" in bounds:
+        metrics["certified_delay"] = bounds["certified_delay"]
+    # The exact margin is a reference value, not a bound: the value of a check (docs/certificate.md).
+    for check in getattr(certificate, "checks", None) or ():
+        if isinstance(check, Mapping) and check.get("name") == MARGIN_CHECK and isinstance(check.get("value"), Mapping):
+            metrics["exact_delay_margin"] = check["value"].get("exact")
     paths: tuple[Path, ...] = ()
     if out_dir is not None:
         title = f"{DESIGN_NAME}: h = {list(delays)}  ({certificate.digest[:19]}…)"

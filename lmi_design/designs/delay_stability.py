@@ -10,6 +10,14 @@ What a certificate of this design guarantees: the system
 if any) is asymptotically stable for the constant delays ``h_i`` stored in
 ``problem.system.h``, because the functional of docs/derivations/lkf.md is
 positive and decreasing.  Nothing is claimed for other delays.
+
+The certificate is closed (issue 19): ``bounds`` holds only ``certified_delay``, the delays the
+verified conditions are built with; ``checks`` one entry per condition and, for one acting delay,
+the reference check :data:`MARGIN_CHECK` (the certified delay against the exact delay margin, a
+PASS/FAIL comparison that verify recomputes, not a guarantee); with several acting delays the
+exact margin needs a numerical scan too slow for verify, so ``estimates.exact_delay_margin`` says
+so with no number. :func:`rebuild` re-derives every key; the solver's float residuals are in
+``solver.residuals``.
 """
 
 from __future__ import annotations
@@ -21,7 +29,8 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from lmi_design.certificate import Certificate
-from lmi_design.designs._common import check_keys, largest_accepted
+from lmi_design.designs._closed_form import field_claims
+from lmi_design.designs._common import check_keys, largest_accepted, matches, same_json, section_claims
 from lmi_design.lkf import DelaySystem, InputBound, LKFChoice, NormBoundedUncertainty, build_lkf_conditions
 from lmi_design.registry import Claim, DesignEntry, Rebuilt
 from lmi_design.solve import DEFAULT_SOLVER, SOLVERS, solve_conditions
@@ -194,7 +203,7 @@ def _exact_margin(system: DelaySystem) -> float | None:
 
 @functools.lru_cache(maxsize=64)
 def _exact_margin_on_ray(A0: tuple, A_delayed: tuple, ratios: tuple[float, ...]) -> float | None:
-    # Cached: a bisection designs along one ray many times, and for several
+    # Cached: a bisection designs (and verifies) along one ray many times, and for several
     # delays the margin comes from a numerical scan that costs seconds.
     from stability.delay_margin import exact_delay_margin
 
@@ -206,11 +215,77 @@ def _exact_margin_on_ray(A0: tuple, A_delayed: tuple, ratios: tuple[float, ...])
     return float(result.margin)
 
 
+#: The check comparing the certified delay with the exact delay margin (a reference, not a guarantee).
+MARGIN_CHECK = "certified delay below exact margin"
+#: Why a certificate with several acting delays states no exact margin.
+SCAN_REASON = ("several distinct delays act: their exact margin along the ray h_i = r_i·s comes from a numerical "
+               "spectral-abscissa scan (stability.delay_margin.exact_delay_margin, 6–12 s), too slow for verify to "
+               "recompute, so no number is stated (design-gains delay-stability --max-delay reports it)")
+
+
+def _references(spec: DelayStabilitySpec) -> tuple[list, dict]:
+    """``(checks, estimates)`` of the exact-margin reference of ``spec`` (none of it is a guarantee).
+
+    * one acting delay (the delayed matrices that are not zero share one delay) and no uncertainty
+      or input: the check :data:`MARGIN_CHECK` (the crossing method, milliseconds, so verify
+      recomputes it);
+    * several: no check, and ``estimates.exact_delay_margin`` with value ``null`` (:data:`SCAN_REASON`);
+    * uncertainty or an input bound: nothing (no exact margin is defined for them).
+
+    Examples
+    --------
+    >>> spec = DelayStabilitySpec.from_dict({"system": {"A": [[-2.0, 0.0], [0.0, -0.9]],
+    ...                                                 "Ad": [[-1.0, 0.0], [-1.0, -1.0]], "h": 4.0}})
+    >>> (record,), estimates = _references(spec)
+    >>> record["verdict"], record["value"], estimates
+    ('PASS', {'certified': 4.0, 'exact': 6.1725813712212885}, {})
+    """
+    system = spec.system
+    if system.uncertainty is not None or system.input_bound is not None:
+        return [], {}
+    acting = {h for h, a in zip(system.delays, system.A_delayed) if np.any(a != 0)}
+    if len(acting) > 1:
+        return [], {"exact_delay_margin": {"value": None, "reason": SCAN_REASON}}
+    exact = _exact_margin(system)
+    certified = max(system.delays)
+    finite = exact is not None and exact < float("inf")
+    below = exact is None or certified < exact  # None here: no crossing at all, stable for every delay
+    return [{"name": MARGIN_CHECK, "verdict": "PASS" if below else "FAIL",
+             "value": {"certified": certified, "exact": exact if finite else None},
+             "meaning": "reference, not a guarantee: the largest certified delay against the exact delay margin of "
+                        "the nominal system (crossing method; exact null: no crossing, stable for every delay); an "
+                        "LKF certificate can never exceed it, so FAIL would be a bug in one of the two tools"}], {}
+
+
+def _reference_claim(stored_checks: list, record: dict) -> Claim:
+    """The claim on the stored entry of ``record``: equal as JSON, except ``value.exact`` to 1e-9 relative.
+
+    The exact margin comes from eigenvalue solvers (QZ, Newton) whose last bits may differ between
+    platforms; the verdict is the recomputed one, so a stored entry within that tolerance says the same.
+    """
+    entry = next((c for c in stored_checks if isinstance(c, Mapping) and c.get("name") == record["name"]), None)
+    exact = record["value"]["exact"]
+    value = entry.get("value") if isinstance(entry, Mapping) else None
+    stored_exact = value.get("exact") if isinstance(value, Mapping) else None
+    expected = record
+    if type(stored_exact) is type(exact) and matches(stored_exact, exact):
+        expected = dict(record, value=dict(record["value"], exact=stored_exact))
+    return Claim(f"checks.{record['name']}", value, record["value"], same_json(entry, expected), record["meaning"])
+
+
+def _bounds(spec: DelayStabilitySpec) -> dict:
+    return {"certified_delay": list(spec.system.delays)}
+
+
 def _assumptions(spec: DelayStabilitySpec) -> list:
     out = [
         {"name": "constant delays", "statement": "every delay h_i is constant and equal to problem.system.h[i]",
          "value": list(spec.system.delays)},
         {"name": "exact coefficients", "statement": "the system matrices are the stored float64 numbers, exactly"},
+        {"name": "Lyapunov–Krasovskii theorem",
+         "statement": "cited, not re-derived: V ≥ λmin(P)‖x(t)‖², V bounded on bounded initial functions (with their "
+                      "derivatives) and V̇ ≤ ζᵀΦζ < 0 along solutions imply asymptotic stability (Krasovskii 1963; "
+                      "Fridman 2014 for functionals with ẋ terms); docs/derivations/lkf.md (9)"},
     ]
     if spec.system.uncertainty is not None:
         out.append({"name": "norm-bounded uncertainty",
@@ -224,64 +299,69 @@ def _assumptions(spec: DelayStabilitySpec) -> list:
 def design(spec: DelayStabilitySpec, *, solver: str | None = None) -> Certificate:
     """Solve the LKF conditions of ``spec`` and return a verified certificate.
 
+    The certificate holds exactly what :func:`rebuild` recomputes: one ``checks`` entry per
+    condition (:func:`~lmi_design.verify.condition_check`; the solver's float residuals are in
+    ``solver.residuals``), the exact-margin reference of :func:`_references`, ``bounds.certified_delay``.
+
     Raises
     ------
     InfeasibleError
         When the solver finds no strictly feasible point, or the point it
         returns cannot be verified; the message says which.
     """
+    from lmi_design.verify import condition_check, verify
+
     solver = solver or spec.solver
     conditions = build_lkf_conditions(spec.system, spec.lkf)
     result = solve_conditions(conditions, solver=solver)
     if not result.values:
         raise InfeasibleError(f"{solver} returned no point (status {result.raw_status})")
-    problem = spec.to_dict()
-    decision = {name: value.tolist() for name, value in result.values.items()}
-    exact = _exact_margin(spec.system)
-    checks = [
-        {"name": name, "verdict": "INFO", "value": value,
-         "meaning": "float64 λmax (negative condition) or −λmin (positive condition) at the solver's point"}
-        for name, value in result.residuals.items()
-    ]
-    # bounds holds only what the conditions prove; the exact margin is a
-    # reference value, so it lives in a check, not among the guarantees.
-    bounds = {"certified_delay": list(spec.system.delays)}
-    if exact is not None:
-        below = max(spec.system.delays) < exact
-        checks.append({"name": "certified delay below exact margin", "verdict": "PASS" if below else "FAIL",
-                       "value": {"certified": max(spec.system.delays), "exact": exact},
-                       "meaning": "an LKF certificate can never exceed the true stability boundary"})
+    references, estimates = _references(spec)
     draft = Certificate.create(
-        design="delay-stability", problem=problem, decision=decision, gains={}, bounds=bounds,
-        assumptions=_assumptions(spec), checks=checks, solver=result.to_dict(),
+        design="delay-stability", problem=spec.to_dict(),
+        decision={name: value.tolist() for name, value in result.values.items()}, gains={}, bounds=_bounds(spec),
+        estimates=estimates, assumptions=_assumptions(spec),
+        checks=[condition_check(c.name, c.meaning) for c in conditions.conditions] + references,
+        solver=result.to_dict(),
     )
-    from lmi_design.verify import verify
-
     report = verify(draft)
     if not report.verified:
+        open_ = [f"{c.name} {c.verdict.value}" for c in report.conditions if c.verdict.value != "VERIFIED"]
         raise InfeasibleError(
             f"{spec.lkf.label}, h = {list(spec.system.delays)}: not certified "
-            f"(solver {solver}: {result.status.value}, margin {result.margin:.3g}; verification: {report.message})"
+            f"(solver {solver}: {result.status.value}, margin {result.margin:.3g}; verification: "
+            f"{', '.join(open_) or report.message})"
         )
-    verdicts = {c.name: c.verdict.value for c in report.conditions}
-    checks = [dict(c, verdict=verdicts.get(c["name"], c["verdict"])) for c in checks]
-    if any(c["verdict"] == "FAIL" for c in checks):  # pragma: no cover - would be a bug in one of the two tools
-        raise RuntimeError(f"verified certificate contradicts the exact delay margin: {checks}")
-    return draft.replace(checks=checks, verification=report.to_dict())
+    if any(c["verdict"] == "FAIL" for c in references):  # pragma: no cover - would be a bug in one of the two tools
+        raise RuntimeError(f"verified certificate contradicts the exact delay margin: {references}")
+    return draft.replace(verification=report.to_dict())
 
 
 def rebuild(certificate: Certificate) -> Rebuilt:
-    """Rebuild the conditions of a ``delay-stability`` certificate from ``problem`` and ``decision``."""
-    problem = certificate.problem
-    spec = DelayStabilitySpec.from_dict({k: v for k, v in problem.items()})
+    """Rebuild the conditions of a ``delay-stability`` certificate and re-derive every key it holds.
+
+    From ``problem`` (read as a spec) and ``decision`` alone:
+
+    * ``decision``: exactly the variables of the LKF conditions (shape, finiteness, symmetry);
+    * ``checks``: one entry per condition (verify proves it), and the exact-margin reference
+      recomputed whole (:func:`_reference_claim`: exact JSON, the margin itself to 1e-9 relative);
+    * ``problem`` and ``assumptions``: exactly as the design writes them for this spec
+      (:func:`~lmi_design.designs._common.section_claims`);
+    * ``bounds.certified_delay``: exactly the delays the conditions are built with, as JSON (one
+      ulp more is refuted); ``gains`` is empty;
+    * ``estimates``: exactly what :func:`_references` states for this spec.
+    """
+    spec = DelayStabilitySpec.from_dict(certificate.problem)
     conditions = build_lkf_conditions(spec.system, spec.lkf)
     values = conditions.check_values(certificate.decision)
-    stored = certificate.bounds.get("certified_delay")
-    claims = (
-        Claim("bounds.certified_delay", stored, list(spec.system.delays), stored == list(spec.system.delays),
-              "the certified delays are exactly the delays the conditions were built with"),
-    )
-    return Rebuilt(conditions, values, claims)
+    references, estimates = _references(spec)
+    claims = section_claims(certificate, spec.to_dict(), _assumptions(spec))
+    claims += field_claims("bounds", certificate.bounds, _bounds(spec),
+                           "the certified delays are exactly the delays the conditions were built with")
+    claims += field_claims("estimates", certificate.estimates, estimates,
+                           "not a guarantee: why no exact margin is stated", whole=True)
+    claims += [_reference_claim(certificate.checks, record) for record in references]
+    return Rebuilt(conditions, values, tuple(claims))
 
 
 @dataclass(frozen=True)
@@ -373,5 +453,6 @@ DESIGN = DesignEntry(
     rebuild=rebuild,
     example="delay_stability.toml",
     scenario="sims.delay_stability",
+    closed=True,
 )
 

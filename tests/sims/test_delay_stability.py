@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from scipy.special import lambertw
 
-from sims.delay_stability import ScenarioResult, default_dt, simulate_certificate
+from sims.delay_stability import MARGIN_CHECK, ScenarioResult, default_dt, simulate_certificate
 from sims.engine import Trajectory
 from sims.plots import plot_norm
 from sims.record import atomic_write, write_run
@@ -29,7 +29,7 @@ AD = [[-1.0, 0.0], [-1.0, -1.0]]
 
 
 def certificate(h: float | list, *, problem_extra: dict | None = None, system: dict | None = None,
-                stand_in: bool = False, **bounds):
+                stand_in: bool = False, checks: list | None = None, **bounds):
     """A real Certificate if the module imports, else (or on request) a stand-in with the attributes read."""
     problem = {"system": system or {"A": A, "Ad": [AD], "h": h if isinstance(h, list) else [h]},
                **(problem_extra or {})}
@@ -38,9 +38,10 @@ def certificate(h: float | list, *, problem_extra: dict | None = None, system: d
     except ImportError:  # pragma: no cover - lmi_design being edited
         stand_in = True
     if stand_in:  # also for content a real certificate refuses (NaN)
-        return SimpleNamespace(design="delay-stability", problem=problem, bounds=bounds, digest="sha256:" + "0" * 64)
+        return SimpleNamespace(design="delay-stability", problem=problem, bounds=bounds, checks=checks or [],
+                               digest="sha256:" + "0" * 64)
     return Certificate.create(design="delay-stability", problem=problem, decision={}, gains={}, bounds=bounds,
-                              assumptions=[], checks=[],
+                              assumptions=[], checks=checks or [],
                               solver={"name": "none", "version": "0", "status": "test stand-in, not verified"})
 
 
@@ -77,7 +78,8 @@ def test_above_the_margin_grows(below_and_above):
 
 def test_default_horizon_is_extended_until_settled():
     """h = 4 (the design example): 20·h = 80 s is too short; the rerun settles."""
-    result = simulate_certificate(certificate(4.0, certified_delay=[4.0], exact_delay_margin=6.1725))
+    margin = {"name": MARGIN_CHECK, "verdict": "PASS", "value": {"certified": 4.0, "exact": 6.1725}}
+    result = simulate_certificate(certificate(4.0, certified_delay=[4.0], checks=[margin]))
     metrics = result.metrics
     assert metrics["dt"] == 0.02 and metrics["t_end_extended"] is True and metrics["t_end"] > 80.0
     assert metrics["stable_in_simulation"] is True
