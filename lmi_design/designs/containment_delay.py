@@ -15,6 +15,14 @@ the followers' hull deviations ``e = x_F − (W ⊗ I) x_L`` and observer errors
 follower's distance to the leaders' convex hull is at most ``‖e_k‖ ≤ ‖β‖``. Containment is
 asymptotic when the leaders' spread tends to zero (then ``d → 0``), and otherwise holds up to the
 radius ``κ √M ℓ Δ`` for a leader spread bounded by ``Δ``.
+
+The certificate is closed (issue 19): every number in ``bounds`` is proved. ``lyapunov_floor`` ρ and
+``transient_constant`` c are stated constants proved by the conditions ``P>rho`` and ``transient``;
+``transient_gain`` c = √(c_T/ρ), ``ultimate_gain`` κ, ``radius_per_leader_spread`` and
+``containment_radius`` are recomputed from them, γ and the problem in exact rationals and stated
+rounded up; ``tau1``, ``tau2`` and ``decay_rate`` restate the problem. There are no estimates.
+``checks`` holds one entry per condition and the ``guarantee`` in words; the synthesis' history and
+the residuals are the solver's report (``solver.synthesis``, ``solver.residuals``).
 """
 
 from __future__ import annotations
@@ -28,7 +36,8 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from lmi_design.certificate import Certificate
-from lmi_design.designs._common import check_keys, largest_accepted
+from lmi_design.designs._closed_form import field_claims
+from lmi_design.designs._common import check_keys, largest_accepted, round_up, same_json, section_claims
 from lmi_design.conditions import ConditionSet, MatrixCondition, Term
 from lmi_design.containment import ContainmentPlant, closed_loop
 from lmi_design.containment_synthesis import gain_step_conditions, nominal_gains
@@ -341,7 +350,8 @@ def _bound_conditions(spec: ContainmentDelaySpec, rho: float, c_transient: float
     for i, h in enumerate((spec.plant.tau2, spec.plant.tau1)):
         terms += lyapunov_terms(f"S{i + 1}", size, structure=structure, scale=-Fraction(h))
     ceiling = MatrixCondition("transient", size, tuple(terms), "positive",
-                              "cI − P − Σ h_i S_i ≻ 0: V(0) ≤ c‖β(0)‖² for a constant history (bounds.transient_gain)")
+                              "cI − P − Σ h_i S_i ≻ 0: V(0) ≤ c‖β(0)‖² for a constant history "
+                              "(c = bounds.transient_constant)")
     return floor, ceiling
 
 
@@ -350,23 +360,40 @@ def _lkf_conditions(spec: ContainmentDelaySpec, G1: Any, G2: Any) -> ConditionSe
     return build_lkf_conditions(system, _choice(spec), structure=structure_for(spec.plant, spec.options.lyapunov))
 
 
+#: The bounds that are stated constants, each proved by its matrix condition (:func:`_bound_conditions`).
+STATED_CONSTANTS = {"lyapunov_floor": "P>rho", "transient_constant": "transient"}
+
+
 def _derived_bounds(spec: ContainmentDelaySpec, gamma: float, rho: float, c_transient: float) -> dict:
-    alpha = spec.options.decay
-    kappa = math.sqrt(gamma / (2 * alpha * rho))
-    per_spread = kappa * math.sqrt(spec.plant.M) * spec.plant.lipschitz
+    """The bounds of derivation (C7) but the two stated constants, each rounded up (:func:`round_up`).
+
+    From the problem (τ1, τ2, α, ℓ, M, Δ), γ (decision) and the stated ρ, c_T, in exact rationals:
+    ``transient_gain`` = √(c_T/ρ), ``ultimate_gain`` κ = √(γ/(2αρ)), ``radius_per_leader_spread`` =
+    κ·√M·ℓ (of the stated κ) and, with ``design.leader_spread`` Δ, ``containment_radius`` = that · Δ.
+    Every number is an upper bound of the real value, so the guarantee holds with the stated floats.
+    """
+    p = spec.plant
+    kappa = round_up(Fraction(gamma) / (2 * Fraction(spec.options.decay) * Fraction(rho)), root=True)
+    per_spread = round_up(Fraction(kappa) ** 2 * p.M * Fraction(p.lipschitz) ** 2, root=True)
     bounds = {
-        "tau1": spec.plant.tau1,
-        "tau2": spec.plant.tau2,
-        "decay_rate": alpha,
-        "lyapunov_floor": rho,
-        "transient_constant": c_transient,
-        "transient_gain": math.sqrt(c_transient / rho),
+        "tau1": p.tau1,
+        "tau2": p.tau2,
+        "decay_rate": spec.options.decay,
+        "transient_gain": round_up(Fraction(c_transient) / Fraction(rho), root=True),
         "ultimate_gain": kappa,
         "radius_per_leader_spread": per_spread,
     }
     if spec.options.leader_spread is not None:
-        bounds["containment_radius"] = per_spread * spec.options.leader_spread
+        bounds["containment_radius"] = round_up(Fraction(per_spread) * Fraction(spec.options.leader_spread))
     return bounds
+
+
+def _stated_constant(bounds: Mapping[str, Any], key: str) -> float:
+    """``bounds[key]`` (ρ or c_T) as the number its matrix condition is built with; errors name the bound."""
+    value = bounds.get(key) if isinstance(bounds, Mapping) else None
+    if not isinstance(value, float) or not 0 < value < math.inf:
+        raise SpecError(f"bounds.{key}", f"expected the stated constant, a number > 0, got {value!r}")
+    return value
 
 
 def _assumptions(spec: ContainmentDelaySpec) -> list:
@@ -389,10 +416,14 @@ def _assumptions(spec: ContainmentDelaySpec) -> list:
     return out
 
 
-def _guarantee_text(spec: ContainmentDelaySpec) -> str:
-    return ("‖β(t)‖ ≤ transient_gain·e^{−αt}‖β(0)‖ + ultimate_gain·sup‖d‖ with β = (e, φ̃), e_k = x_k − Σ W_ki x_i "
-            "(so dist(x_k, hull) ≤ ‖β‖) and ‖d‖ ≤ √M·ℓ·spread(leaders); containment is asymptotic when the "
-            "leaders' spread tends to 0, and within radius_per_leader_spread·Δ for a spread bounded by Δ")
+def _guarantee_record(spec: ContainmentDelaySpec) -> dict:
+    """The ``checks`` entry saying in words what the verified conditions prove (recomputed whole by verify)."""
+    return {"name": "guarantee", "verdict": "INFO",
+            "value": ("‖β(t)‖ ≤ transient_gain·e^{−αt}‖β(0)‖ + ultimate_gain·sup‖d‖ with β = (e, φ̃), e_k = x_k − "
+                      "Σ W_ki x_i (so dist(x_k, hull) ≤ ‖β‖) and ‖d‖ ≤ √M·ℓ·spread(leaders); containment is "
+                      "asymptotic when the leaders' spread tends to 0, and within radius_per_leader_spread·Δ for a "
+                      "spread bounded by Δ"),
+            "meaning": "what the verified conditions prove (docs/derivations/containment_delay.md (C7))"}
 
 
 @dataclass
@@ -459,12 +490,21 @@ def design(spec: ContainmentDelaySpec, *, solver: str | None = None,
            progress: Callable[[str], None] | None = None) -> Certificate:
     """Find gains (or take the fixed ones), certify them and return a verified certificate.
 
+    The certificate holds exactly what :func:`rebuild` recomputes: one ``checks`` entry per
+    condition (:func:`~lmi_design.verify.condition_check`), the ``guarantee`` in words, the bounds
+    of :func:`_derived_bounds` and the two stated constants. The solver's float residuals
+    (``solver.residuals``) and the alternating synthesis' history (``solver.synthesis``: the
+    step-A margin of each start and iteration, derivation (C8)) are reports of this run, which
+    nothing in ``problem`` + ``decision`` could recompute.
+
     Raises
     ------
     InfeasibleError
         When no strictly feasible point is found or the point cannot be verified; the message names
         the failing condition and points to ``--max-delay``.
     """
+    from lmi_design.verify import condition_check, verify
+
     solver = solver or spec.options.solver
     best, history = synthesise(spec, solver=solver, progress=progress)
     result = best.result
@@ -484,29 +524,23 @@ def design(spec: ContainmentDelaySpec, *, solver: str | None = None,
     rho = float(f"{0.999 * np.linalg.eigvalsh(P)[0]:.6g}")
     c_transient = float(f"{1.001 * np.linalg.eigvalsh(P + S_sum)[-1]:.6g}")
     gamma = float(np.asarray(values["gamma_disturbance"]).ravel()[0])
-    bounds = _derived_bounds(spec, gamma, rho, c_transient)
+    bounds = {"lyapunov_floor": rho, "transient_constant": c_transient, **_derived_bounds(spec, gamma, rho, c_transient)}
     decision = {name: value.tolist() for name, value in values.items()}
     decision["G1"], decision["G2"] = best.G1.tolist(), best.G2.tolist()
-    checks = [{"name": name, "verdict": "INFO", "value": value,
-               "meaning": "float64 λmax (negative condition) or −λmin (positive condition) at the solver's point"}
-              for name, value in result.residuals.items()]
-    checks.append({"name": "synthesis", "verdict": "INFO", "value": history,
-                   "meaning": "alternating synthesis: step-A margin after each iteration (derivation (C8))"})
-    checks.append({"name": "guarantee", "verdict": "INFO", "value": _guarantee_text(spec),
-                   "meaning": "what the verified conditions prove (docs/derivations/containment_delay.md (C7))"})
+    conditions = best.conditions.conditions + _bound_conditions(spec, rho, c_transient)
     draft = Certificate.create(
         design="containment-delay", problem=spec.to_dict(), decision=decision,
         gains={"G1": best.G1.tolist(), "G2": best.G2.tolist()}, bounds=bounds,
-        assumptions=_assumptions(spec), checks=checks, solver=result.to_dict(),
+        assumptions=_assumptions(spec),
+        checks=[condition_check(c.name, c.meaning) for c in conditions] + [_guarantee_record(spec)],
+        solver=dict(result.to_dict(), synthesis=history),
     )
-    from lmi_design.verify import verify
-
     report = verify(draft)
     if not report.verified:
-        raise InfeasibleError(f"τ2 = {spec.plant.tau2}: the solver's point is not verified ({report.message}); {hint}")
-    verdicts = {c.name: c.verdict.value for c in report.conditions}
-    checks = [dict(c, verdict=verdicts.get(c["name"], c["verdict"])) for c in checks]
-    return draft.replace(checks=checks, verification=report.to_dict())
+        open_ = [f"{c.name} {c.verdict.value}" for c in report.conditions if c.verdict.value != "VERIFIED"]
+        raise InfeasibleError(f"τ2 = {spec.plant.tau2}: the solver's point is not verified "
+                              f"({', '.join(open_) or report.message}); {hint}")
+    return draft.replace(verification=report.to_dict())
 
 
 def certify_gains(spec: ContainmentDelaySpec, G1: Any, G2: Any, *, solver: str | None = None) -> Certificate:
@@ -515,31 +549,51 @@ def certify_gains(spec: ContainmentDelaySpec, G1: Any, G2: Any, *, solver: str |
 
 
 def rebuild(certificate: Certificate) -> Rebuilt:
-    """Rebuild the conditions of a ``containment-delay`` certificate from ``problem`` and ``decision``."""
+    """Rebuild the conditions of a ``containment-delay`` certificate and re-derive every key it holds.
+
+    From ``problem`` (read as a spec) and ``decision`` alone:
+
+    * ``decision``: the LKF variables (shape, finiteness, symmetry) and the gains ``G1``, ``G2``,
+      from which every coefficient of the conditions is computed exactly (:func:`closed_loop`);
+    * ``checks``: one entry per condition (verify proves it, ``P>rho`` and ``transient``
+      included), and ``guarantee`` recomputed whole, exactly;
+    * ``problem`` and ``assumptions``: exactly as the design writes them for this spec;
+    * ``gains``: exactly the decision's ``G1``, ``G2``, as JSON;
+    * ``bounds.lyapunov_floor`` ρ and ``bounds.transient_constant`` c_T: stated constants, not
+      recomputed but proved by the conditions ``P>rho`` (P − ρI ≻ 0) and ``transient``
+      (c_T I − P − Σ h_i S_i ≻ 0) built with them;
+    * every other bound recomputed by :func:`_derived_bounds` (exact rationals, rounded up) and
+      compared exactly, as JSON: one ulp less is refuted;
+    * ``estimates``: none (every number this design states is proved).
+    """
     spec = ContainmentDelaySpec.from_dict(certificate.problem)
     decision = dict(certificate.decision)
     try:
         G1, G2 = decision.pop("G1"), decision.pop("G2")
-        bounds = certificate.bounds
-        rho, c_transient = float(bounds["lyapunov_floor"]), float(bounds["transient_constant"])
     except KeyError as exc:
-        raise SpecError(f"certificate.{exc.args[0]}", "missing") from exc
+        raise SpecError(f"decision.{exc.args[0]}", "missing") from exc
+    rho, c_transient = (_stated_constant(certificate.bounds, key) for key in STATED_CONSTANTS)
     lkf = _lkf_conditions(spec, G1, G2)
     conditions = ConditionSet(lkf.variables, lkf.conditions + _bound_conditions(spec, rho, c_transient), lkf.notes)
     values = conditions.check_values(decision)
-    gamma = float(np.asarray(values["gamma_disturbance"]).ravel()[0])
-    recomputed = _derived_bounds(spec, gamma, rho, c_transient)
-    claims = [
-        Claim("gains.G1", certificate.gains.get("G1"), G1, certificate.gains.get("G1") == G1,
-              "the stored G1 is exactly the decision G1 the conditions were built with"),
-        Claim("gains.G2", certificate.gains.get("G2"), G2, certificate.gains.get("G2") == G2,
-              "the stored G2 is exactly the decision G2 the conditions were built with"),
-    ]
-    for key, value in recomputed.items():
-        stored = bounds.get(key)
-        holds = isinstance(stored, (int, float)) and math.isclose(stored, value, rel_tol=1e-12, abs_tol=0.0)
-        claims.append(Claim(f"bounds.{key}", stored, value, holds,
-                            "recomputed from γ (decision), α, ρ, c and the problem (module docstring)"))
+    # G1, G2 are no variable of the conditions but their coefficients (closed_loop read them, shape and
+    # finiteness checked): listed with the values, so that verify counts them as re-derived.
+    values.update(G1=np.asarray(G1, dtype=np.float64), G2=np.asarray(G2, dtype=np.float64))
+    gamma = float(values["gamma_disturbance"][0, 0])
+    claims = section_claims(certificate, spec.to_dict(), _assumptions(spec))
+    claims += field_claims("gains", certificate.gains, {"G1": G1, "G2": G2},
+                           "exactly the decision's gain, the one the conditions were built with")
+    claims += [Claim(f"bounds.{key}", certificate.bounds[key], f"proved by the condition {name}", True,
+                     f"a stated constant, not recomputed: the matrix condition {name} built with it proves it")
+               for key, name in STATED_CONSTANTS.items()]
+    derived = {key: value for key, value in certificate.bounds.items() if key not in STATED_CONSTANTS}
+    claims += field_claims("bounds", derived, _derived_bounds(spec, gamma, rho, c_transient),
+                           "recomputed from γ (decision), α, ρ, c and the problem in exact rationals, rounded up "
+                           "(derivation (C7))")
+    claims += field_claims("estimates", certificate.estimates, {}, "this design states no estimate", whole=True)
+    record = _guarantee_record(spec)
+    stored = next((c for c in certificate.checks if isinstance(c, Mapping) and c.get("name") == "guarantee"), None)
+    claims.append(Claim("checks.guarantee", stored, record, same_json(stored, record), record["meaning"]))
     return Rebuilt(conditions, values, tuple(claims))
 
 
@@ -603,4 +657,5 @@ DESIGN = DesignEntry(
     example="containment_delay_zhou2025.toml",
     scenario="sims.containment_delay",
     examples={"zhou2025": "containment_delay_zhou2025.toml", "oscillator": "containment_delay_oscillator.toml"},
+    closed=True,
 )
