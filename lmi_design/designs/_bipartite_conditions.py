@@ -5,7 +5,8 @@ The float64 constants ``Ξ0 … Ξ3`` and ``Ξ_λ`` are stated rounded to the sa
 matrices ``Ξσ, Ξ̆σ, Ξ̄σ, Ξ̂σ`` in :class:`~fractions.Fraction` arithmetic from the Laplacian weights and
 parameters read as their decimals; :func:`comparison_from_constants`, :func:`stated_conditions` and
 :func:`derived_bounds` give the comparison inequality, the Theorem 1 verdicts and the bounds that follow
-from the stated constants.  Why this proves what the certificate says: the docstring of
+from the stated constants, each evaluated in float64 and rounded up (:func:`upper`: a pad of 1e-9
+relative, far above the float64 error of these few operations, then 12 significant digits).  Why this proves what the certificate says: the docstring of
 :mod:`lmi_design.designs.bipartite_switching`, which is the only user of this module.
 """
 
@@ -35,11 +36,14 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DIGITS",
+    "MAX_STEPS",
     "STATED",
     "BOUND_KEYS",
     "exact_conditions",
     "float_constants",
     "stated_from",
+    "steps_matching",
+    "upper",
     "comparison_from_constants",
     "stated_conditions",
     "derived_bounds",
@@ -48,6 +52,11 @@ __all__ = [
 #: Significant digits of the stated constants, and the relative pad that keeps them strictly safe.
 DIGITS = 6
 _PAD = 1e-9
+#: Significant digits of the derived bounds (``Tc_min`` …), rounded up after the same pad.
+DERIVED_DIGITS = 12
+#: Extra units of the last digit the design may add to a stated constant that a first rounding could
+#: not prove (the float eigensolver on the wrong side); verify accepts exactly these roundings.
+MAX_STEPS = 3
 #: Stated constants, with the direction in which each is safe (True: an upper bound).
 STATED = {"Xi0": True, "Xi1": False, "Xi2": False, "Xi3": True, "Xi_lambda_min": False}
 #: The keys of the certificate's ``bounds``, in the order the report shows them.
@@ -183,9 +192,48 @@ def float_constants(result: Theorem1Result, topologies: SwitchingTopologies) -> 
     return {"Xi0": c.xi0, "Xi1": c.xi1, "Xi2": c.xi2, "Xi3": c.xi3, "Xi_lambda_min": lam}
 
 
-def stated_from(constants: Mapping[str, float], steps: Mapping[str, int]) -> dict[str, float]:
-    """The stated constants: each float constant rounded to its safe side, ``steps`` extra units out."""
-    return {key: _directed(constants[key], up, steps=steps.get(key, 0)) for key, up in STATED.items()}
+def upper(value: float) -> float:
+    """A derived bound as stated: its float64 value padded by 1e-9 and rounded up to 12 significant digits.
+
+    Zero stays zero: a derived bound is zero only exactly (``ln Ξ0 = 0`` for ``Ξ0 = 1``, ``d4 = 0``).
+
+    Examples
+    --------
+    >>> upper(5.887983711119712), upper(0.0)
+    (5.88798371701, 0.0)
+    """
+    return 0.0 if value == 0 else _directed(value, True, digits=DERIVED_DIGITS)
+
+
+def stated_from(constants: Mapping[str, float], steps: Mapping[str, int], *, switches: bool = True
+                ) -> dict[str, float]:
+    """The stated constants: each float constant rounded to its safe side, ``steps`` extra units out.
+
+    Without switches (one topology) ``Ξ0 = 1`` by definition, and no condition proves it.
+    """
+    stated = {key: _directed(constants[key], up, steps=steps.get(key, 0)) for key, up in STATED.items()}
+    if not switches:
+        stated["Xi0"] = 1.0
+    return stated
+
+
+def steps_matching(constants: Mapping[str, float], stored: Mapping[str, object]) -> dict[str, int]:
+    """For each stated constant, the extra steps (at most :data:`MAX_STEPS`) whose rounding is exactly
+    ``stored``'s value; 0 where none is (the recomputed constant then differs from the stored one).
+
+    Examples
+    --------
+    >>> steps_matching({"Xi0": 10.167251835154639, "Xi1": 0.3938835646278124, "Xi2": 0.1409995840415224,
+    ...                 "Xi3": 11.224922359499615, "Xi_lambda_min": 1.1877804959657683},
+    ...                {"Xi0": 10.1675, "Xi1": 0.393883, "Xi2": 0.14})
+    {'Xi0': 2, 'Xi1': 0, 'Xi2': 0, 'Xi3': 0, 'Xi_lambda_min': 0}
+    """
+    out = {}
+    for key, up in STATED.items():
+        value = stored.get(key)
+        out[key] = next((k for k in range(MAX_STEPS + 1)
+                         if type(value) is float and _directed(constants[key], up, steps=k) == value), 0)
+    return out
 
 
 def comparison_from_constants(p: BipartiteControlParameters, n_followers: int, *, Xi0: float, Xi1: float,
@@ -217,7 +265,8 @@ def _with(check: ConditionCheck, values: Mapping[str, float], ok: bool) -> Condi
 def stated_conditions(result: Theorem1Result, stated: Mapping[str, float] | None) -> tuple[ConditionCheck, ...]:
     """The Theorem 1 conditions of ``result`` with the constant-dependent ones re-evaluated at the
     stated (safe-side) constants: ``xi_breve_positive`` (``Ξ1 > 0``), ``rho``, ``kappa_a``,
-    ``kappa_b``, ``dwell_time``.  A ``dwell_time`` verdict "holds" is then proved.
+    ``kappa_b``, ``dwell_time`` (against ``ln Ξ0/d1`` rounded up, :func:`upper`: the stated ``Tc_min``).
+    A ``dwell_time`` verdict "holds" is then proved.
     """
     if stated is None:
         return result.conditions
@@ -240,7 +289,7 @@ def stated_conditions(result: Theorem1Result, stated: Mapping[str, float] | None
                           lhs <= rhs)
         elif check.name == "dwell_time":
             d1 = min(stated["Xi1"], p.rho)
-            tmin = math.log(stated["Xi0"]) / d1 if d1 > 0 else math.inf
+            tmin = upper(math.log(stated["Xi0"]) / d1) if d1 > 0 else math.inf
             check = _with(check, {"T_c": p.dwell_time, "ln(Xi0)/d1": tmin, "Xi0": stated["Xi0"], "d1": d1},
                           p.dwell_time > tmin)
         out.append(check)
@@ -249,8 +298,8 @@ def stated_conditions(result: Theorem1Result, stated: Mapping[str, float] | None
 
 def derived_bounds(spec: BipartiteSwitchingSpec, stated: Mapping[str, float]
                    ) -> tuple[dict, ComparisonInequality | None, SwitchedSettlingTime | None]:
-    """``Tc_min``, ``Tf_max``, the residual sets and ``eta_residual`` from the stated constants
-    (``None`` where undefined: ``Ξ1 ≤ 0``, or ``T_c ≤ Tc_min``)."""
+    """``Tc_min``, ``Tf_max``, the residual sets and ``eta_residual`` from the stated constants, each
+    rounded up (:func:`upper`; ``None`` where undefined: ``Ξ1 ≤ 0``, or ``T_c ≤ Tc_min``)."""
     p = spec.parameters
     bounds: dict[str, float | None] = {key: stated[key] for key in STATED}
     bounds.update(Tc_min=None, Tf_max=None, V_residual=None, V_residual_before_switch=None, eta_residual=None)
@@ -258,14 +307,14 @@ def derived_bounds(spec: BipartiteSwitchingSpec, stated: Mapping[str, float]
         return bounds, None, None
     comparison = comparison_from_constants(p, spec.topologies.n_followers, Xi0=stated["Xi0"], Xi1=stated["Xi1"],
                                            Xi2=stated["Xi2"], Xi3=stated["Xi3"])
-    bounds["Tc_min"] = comparison.dwell_time_min
-    if not p.dwell_time > comparison.dwell_time_min:
+    bounds["Tc_min"] = upper(comparison.dwell_time_min)
+    if not p.dwell_time > bounds["Tc_min"]:
         return bounds, comparison, None
     c = comparison
     settling = switched_fixed_time_bound(c.d1, c.d2, c.d3, c.d4, c.iota, c.j, mu=c.mu, Tc=p.dwell_time, chi=c.chi)
-    bounds.update(Tf_max=settling.bound, V_residual=settling.residual,
-                  V_residual_before_switch=settling.residual_before_switch)
+    bounds.update(Tf_max=upper(settling.bound), V_residual=upper(settling.residual),
+                  V_residual_before_switch=upper(settling.residual_before_switch))
     if stated["Xi_lambda_min"] > 0:
         # V ≥ V1 = ½ηᵀ(Ξσ⊗I)η ≥ ½ Ξ_λ ‖η‖²
-        bounds["eta_residual"] = math.sqrt(2 * settling.residual / stated["Xi_lambda_min"])
+        bounds["eta_residual"] = upper(math.sqrt(2 * settling.residual / stated["Xi_lambda_min"]))
     return bounds, comparison, settling

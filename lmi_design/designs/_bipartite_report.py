@@ -1,8 +1,10 @@
-"""What the ``bipartite-switching`` design reports: the certificate's records and the CLI's outcome.
+"""What the ``bipartite-switching`` design reports: the certificate's sections and the CLI's outcome.
 
 The JSON records of a Theorem 1 condition and of the comparison inequality, the certificate's
-``assumptions``, ``checks`` and guarantee sentence, the CLI's :class:`Outcome` (``--json`` payload and
-text report) and the table of ours against the numbers kang2025 §4 prints (:func:`paper_comparison`).
+``assumptions``, ``checks`` and guarantee sentence, all of it as :func:`certificate_sections` (what the
+design writes and :func:`lmi_design.designs._bipartite_verify.rebuild` recomputes), the CLI's
+:class:`Outcome` (``--json`` payload and text report) and the table of ours against the numbers
+kang2025 §4 prints (:func:`paper_comparison`).
 Nothing here computes a constant or a bound (:mod:`lmi_design.designs._bipartite_conditions`) or decides
 whether a certificate is issued (:mod:`lmi_design.designs.bipartite_switching`).
 """
@@ -12,11 +14,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 from lmi_design.certificate import Certificate
+from lmi_design.conditions import MatrixCondition
 from lmi_design.designs._bipartite_conditions import BOUND_KEYS, STATED
-from stability.kang2025_theorem import ComparisonInequality, ConditionCheck
+from lmi_design.designs._closed_form import Sections
+from lmi_design.verify import condition_check
+from stability.kang2025_theorem import ComparisonInequality, ConditionCheck, Theorem1Result
 from stability.settling import kang2025_coefficients, switched_fixed_time_curve
 
 if TYPE_CHECKING:
@@ -31,6 +36,7 @@ __all__ = [
     "comparison_record",
     "certificate_assumptions",
     "certificate_checks",
+    "certificate_sections",
     "paper_comparison",
 ]
 
@@ -67,11 +73,13 @@ def comparison_record(c: ComparisonInequality | None) -> dict | None:
     return {"d1": c.d1, "d2": c.d2, "d3": c.d3, "d4": c.d4, "iota": c.iota, "j": c.j, "mu": c.mu}
 
 
-def certificate_assumptions(analysis: Analysis) -> list:
-    """The certificate's ``assumptions``: what the proof takes for granted (module docstring of
-    :mod:`lmi_design.designs.bipartite_switching`, "What is not proved")."""
-    spec, p = analysis.spec, analysis.spec.parameters
-    eta = analysis.theorem.condition("eta_continuity")
+def certificate_assumptions(spec: BipartiteSwitchingSpec, theorem: Theorem1Result) -> list:
+    """The certificate's ``assumptions`` for ``spec`` (``theorem``: its Theorem 1 check): what the proof
+    takes for granted (module docstring of :mod:`lmi_design.designs.bipartite_switching`, "What is not
+    proved").  Every value is read from ``spec`` or is a verdict, so verify compares them exactly; the
+    float64 size of the hull-weight jump is in the check ``theorem1.eta_continuity``."""
+    p = spec.parameters
+    eta = theorem.condition("eta_continuity")
     c1, c2 = spec.topologies.factions
     sign = ({"name": "leader inputs bounded by the sign gain",
              "statement": "‖u_0i(t)‖ ≤ ū0 ≤ ϰ for every leader and all t (kang2025 Assumption 3, (52)): the sign "
@@ -104,7 +112,7 @@ def certificate_assumptions(analysis: Analysis) -> list:
                          "It FAILS for these topologies: η jumps by ((W̄i − W̄j)p0, (W̄i − W̄j)v0) at a switch "
                          "and Lemma 6 does not cover the additive part, so Tf_max and the residual set are proved "
                          "for every V obeying (62)-(63), not for this closed loop"),
-         "value": {"holds": eta.holds, "max|W̄i - W̄1|": float(eta.values["max|W̄i - W̄1|"])}},
+         "value": {"holds": eta.holds}},
         {"name": "controller as analysed",
          "statement": "protocol (18)-(22) with the adaptive law (19) as read in docs/reconstruction/kang2025.md, "
                       "φ/‖φ‖² without the regularisation of Remark 7 (with it φᵀΔ < Λ near φ = 0 and (62) is "
@@ -130,10 +138,12 @@ def _guarantee(analysis: Analysis) -> str:
     return text + "."
 
 
-def certificate_checks(analysis: Analysis) -> list:
-    """The certificate's ``checks``: every Theorem 1 verdict, the comparison inequality, the float64
-    constants and the guarantee sentence."""
-    checks = [{"name": f"theorem1.{c.name}", "verdict": "PASS" if c.holds else "FAIL", "value": condition_record(c),
+def certificate_checks(analysis: Analysis, conditions: Sequence[MatrixCondition]) -> list:
+    """The certificate's ``checks``: each exact condition (``conditions``, the ones that prove the stated
+    constants) as :func:`~lmi_design.verify.condition_check`, every Theorem 1 verdict, the comparison
+    inequality, the float64 constants and the guarantee sentence."""
+    checks = [condition_check(c.name, c.meaning) for c in conditions]
+    checks += [{"name": f"theorem1.{c.name}", "verdict": "PASS" if c.holds else "FAIL", "value": condition_record(c),
                "meaning": f"kang2025 Theorem 1 condition ({'stated by the paper' if c.stated else 'not stated'}, "
                           f"{'required' if c.required else 'decides the form of d_k only'})"}
               for c in analysis.conditions]
@@ -148,6 +158,17 @@ def certificate_checks(analysis: Analysis) -> list:
     checks.append({"name": "guarantee", "verdict": "INFO", "value": _guarantee(analysis),
                    "meaning": "what the verified conditions and the recomputed bounds prove"})
     return checks
+
+
+def certificate_sections(analysis: Analysis, conditions: Sequence[MatrixCondition]) -> Sections:
+    """Everything a certificate of ``analysis`` holds (a certified one: the constants are defined):
+    the design writes it, ``rebuild`` recomputes it.  ``conditions`` are the exact conditions of the
+    stated constants.  ``bounds`` holds only defined numbers; there are no gains and no estimates
+    (every stated number is proved)."""
+    a = analysis
+    return Sections(problem=a.spec.to_dict(), gains={},
+                    bounds={k: v for k, v in a.bounds.items() if v is not None}, estimates={},
+                    assumptions=certificate_assumptions(a.spec, a.theorem), checks=certificate_checks(a, conditions))
 
 
 # ---------------------------------------------------------------------------

@@ -1,37 +1,48 @@
-"""Verification of a ``bipartite-switching`` certificate: :func:`rebuild` recomputes everything it states.
+"""Verification of a ``bipartite-switching`` certificate: :func:`rebuild` re-derives every key it holds.
 
-The exact conditions come from :mod:`lmi_design.designs._bipartite_conditions`; every stated constant,
-derived bound and Theorem 1 verdict is recomputed from ``problem`` and the stated constants alone
+From ``problem`` and the stated constants alone, the verifier runs the design's own analysis
+(:func:`lmi_design.designs.bipartite_switching.analyse`, with the certificate's constants) and
+recomputes every section the design writes
+(:func:`~lmi_design.designs._bipartite_report.certificate_sections`); the exact conditions of
+:mod:`lmi_design.designs._bipartite_conditions` prove the stated constants
 (:mod:`lmi_design.designs.bipartite_switching`, "What is proved, and how").
+
+Comparison rules:
+
+* ``problem`` and ``assumptions``: whole, exactly, as JSON (types included);
+* ``bounds.Xi0`` … ``bounds.Xi_lambda_min``: exactly one of the design's roundings of the float64
+  constant (padded by 1e-9, six significant digits on the safe side, plus at most
+  :data:`~lmi_design.designs._bipartite_conditions.MAX_STEPS` extra units of the last digit), and
+  proved on the safe side by the exact conditions;
+* the derived bounds (``Tc_min``, ``Tf_max``, the residual sets, ``eta_residual``): exactly, as
+  recomputed from the stated constants (each rounded up, :func:`~lmi_design.designs._bipartite_conditions.upper`);
+  a bound one ulp off is refuted;
+* ``checks``: each exact condition's entry is exactly :func:`~lmi_design.verify.condition_check`
+  with its proof's verdict; every other entry (``theorem1.*``, ``comparison``,
+  ``constants (float64)``, ``guarantee``) is recomputed whole, floats to 1e-9 relative (float64
+  eigenvalues and the same formulas; the records' rule of :mod:`lmi_design.designs._closed_form`),
+  strings, verdicts and key sets exactly; an entry that is none of them is refuted;
+* ``gains``, ``estimates`` and ``decision`` are empty: any key there is refuted.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from typing import Any, Mapping
 
 from lmi_design.certificate import Certificate
 from lmi_design.conditions import ConditionSet
-from lmi_design.designs._bipartite_conditions import (
-    BOUND_KEYS,
-    STATED,
-    derived_bounds,
-    exact_conditions,
-    float_constants,
-    stated_conditions,
-)
-from lmi_design.designs._bipartite_report import comparison_record, condition_record
+from lmi_design.designs._bipartite_conditions import STATED, exact_conditions, stated_from, steps_matching
+from lmi_design.designs._bipartite_report import certificate_sections
 from lmi_design.designs._bipartite_spec import BipartiteSwitchingSpec
+from lmi_design.designs._closed_form import sections_claims
 from lmi_design.registry import Claim, Rebuilt
 from stability.errors import SpecError
-from stability.kang2025_theorem import check_theorem1
 
 __all__ = ["rebuild", "CONDITIONAL"]
 
 #: Required conditions that do not gate the certificate: they make it conditional.
 CONDITIONAL = ("eta_continuity",)
-_TOL_FLOAT = 1e-4  # stated constant vs. its float recomputation (the exact proof decides the side)
-_TOL_DERIVED = 1e-12  # derived numbers recomputed by the same formulas
 
 
 def _stated_of(certificate: Certificate) -> dict[str, float]:
@@ -44,73 +55,43 @@ def _stated_of(certificate: Certificate) -> dict[str, float]:
     return stated
 
 
-def _close(stored: Any, recomputed: Any, rel: float, abs_tol: float = 0.0) -> bool:
-    if recomputed is None or stored is None:
-        return stored is None and recomputed is None
-    if isinstance(stored, bool) or not isinstance(stored, (int, float)):
-        return False
-    return math.isclose(stored, recomputed, rel_tol=rel, abs_tol=abs_tol)
-
-
-def _records_match(stored: Any, recomputed: dict) -> bool:
-    if not isinstance(stored, Mapping) or stored.get("verdict") != recomputed["verdict"]:
-        return False
-    values = stored.get("values")
-    if not isinstance(values, Mapping) or set(values) != set(recomputed["values"]):
-        return False
-    # ℓ and the hull-weight jump come from float eigensolvers: equal up to rounding on any machine
-    return all(_close(values[k], v, 1e-9, 1e-12) for k, v in recomputed["values"].items())
-
-
 def rebuild(certificate: Certificate) -> Rebuilt:
-    """Rebuild the exact conditions and recompute every stated number and verdict (module docstring)."""
+    """Rebuild the exact conditions and recompute every section of ``certificate`` (module docstring).
+
+    Examples
+    --------
+    >>> import tomllib
+    >>> from lmi_design.designs.bipartite_switching import design
+    >>> from lmi_design.registry import example_text
+    >>> cert = design(BipartiteSwitchingSpec.from_dict(tomllib.loads(example_text("bipartite-switching"))))
+    >>> claims = rebuild(cert).claims
+    >>> all(c.holds for c in claims), {"problem", "bounds.Xi0", "bounds.Tf_max", "checks.guarantee"} <= {
+    ...     c.name for c in claims}
+    (True, True)
+    """
+    from lmi_design.designs.bipartite_switching import analyse  # the design imports this module
+
     spec = BipartiteSwitchingSpec.from_dict(certificate.problem)
     stated = _stated_of(certificate)
-    conditions = ConditionSet((), exact_conditions(spec, stated))
-    claims = []
-    result = check_theorem1(spec.topologies, spec.parameters)
-    if result.constants is not None:
-        constants = float_constants(result, spec.topologies)
-        for key in STATED:
-            claims.append(Claim(f"bounds.{key}", stated[key], constants[key],
-                                _close(stated[key], constants[key], _TOL_FLOAT),
-                                "the stated constant is within 1e-4 of its float64 value (stability.kang2025_xi); "
-                                "the exact conditions prove it is on the safe side"))
-    else:
-        claims.append(Claim("bounds", "constants stated", "Ξσ not positive definite", False,
-                            "the constants are undefined for these parameters"))
-    bounds, comparison, _ = derived_bounds(spec, stated)
-    for key in BOUND_KEYS:
-        if key in STATED:
-            continue
-        stored = certificate.bounds.get(key)
-        claims.append(Claim(f"bounds.{key}", stored, bounds[key], _close(stored, bounds[key], _TOL_DERIVED),
-                            "recomputed from the stated constants and problem.parameters (module docstring)"))
-    checks = {c.get("name"): c for c in certificate.checks if isinstance(c, Mapping)}
-    verdicts = stated_conditions(result, stated if result.constants is not None else None)
-    for check in verdicts:
-        record = condition_record(check)
-        stored = checks.get(f"theorem1.{check.name}", {})
-        holds = (_records_match(stored.get("value"), record)
-                 and stored.get("verdict") == ("PASS" if check.holds else "FAIL"))
-        claims.append(Claim(f"checks.theorem1.{check.name}", (stored.get("value") or {}).get("verdict"),
-                            record["verdict"], holds, f"Theorem 1: {check.expression}"))
-    missing = [c.name for c in verdicts if f"theorem1.{c.name}" not in checks]
-    extra = sorted(n for n in checks if isinstance(n, str) and n.startswith("theorem1.")
-                   and n[len("theorem1."):] not in {c.name for c in verdicts})
-    if missing or extra:
-        claims.append(Claim("checks.theorem1", sorted(checks), [c.name for c in verdicts], False,
-                            f"every Theorem 1 condition stated once (missing {missing}, extra {extra})"))
-    gating = [c.name for c in verdicts if c.required and not c.holds and c.name not in CONDITIONAL]
-    claims.append(Claim("certified", "no required condition fails (eta_continuity: conditional)", gating or "none",
-                        not gating and bounds["Tf_max"] is not None,
-                        "a certificate is issued only when every gating condition holds"))
-    stored_cmp = checks.get("comparison", {}).get("value")
-    recomputed_cmp = comparison_record(comparison)
-    holds = (isinstance(stored_cmp, Mapping) and recomputed_cmp is not None and set(stored_cmp) == set(recomputed_cmp)
-             and all(_close(stored_cmp[k], v, _TOL_DERIVED) for k, v in recomputed_cmp.items()))
-    claims.append(Claim("checks.comparison", stored_cmp, recomputed_cmp, holds,
-                        "d1..d4 of (62) from the stated constants"))
-    return Rebuilt(conditions, {}, tuple(claims))
-
-
+    conditions = exact_conditions(spec, stated)
+    analysis = analyse(spec, stated=stated)
+    if analysis.exact_constants is None:
+        return Rebuilt(ConditionSet((), conditions), {}, (
+            Claim("certified", "constants stated", "Ξσ not positive definite", False,
+                  "the constants are undefined for these parameters: " + analysis.message()),))
+    sections = certificate_sections(analysis, conditions)
+    # The stated constants are the design's rounding of the float64 ones, not what is stored: the
+    # number of extra steps is the one that reproduces the stored value, if any.
+    rounded = stated_from(analysis.exact_constants, steps_matching(analysis.exact_constants, certificate.bounds),
+                          switches=len(spec.topologies.names) > 1)
+    sections = dataclasses.replace(sections, bounds={**sections.bounds, **rounded})
+    gating = [c for c in analysis.conditions if c.required and c.name not in CONDITIONAL]
+    claims = sections_claims(
+        certificate, sections, gating,
+        hypotheses="every required Theorem 1 condition but eta_continuity (which makes it conditional)",
+        gains="no gains: the design states constants and bounds only",
+        bounds="Xi0 … Xi_lambda_min: the design's safe-side rounding of the float64 constants, proved by the exact "
+               "conditions; the others: recomputed exactly from the stated constants and problem.parameters")
+    claims.append(Claim("bounds defined", "Tf_max stated", analysis.bounds["Tf_max"], analysis.settling is not None,
+                        "T_c > Tc_min: the settling bound and the residual sets exist"))
+    return Rebuilt(ConditionSet((), conditions), {}, tuple(claims))

@@ -27,12 +27,17 @@ parameter read as the decimal it prints as, ``1.8 = 9/5``, the matrices built in
   ``Ξ3·Ξσ − Ξ̂σ ≻ 0``.
 
 The verifier proves strict definiteness only, which is why the pad is needed; a strict bound is
-also a non-strict one.  ``rebuild`` returns these conditions and recomputes, from the stated
-constants and ``problem`` alone, ``Tc_min = ln Ξ0 / d1`` (``d1 = min(Ξ1, ρ)``, ``= ln Ξ0/Ξ1`` when
-``ρ ≥ Ξ1``), ``Tf_max`` (:func:`stability.settling.switched_fixed_time_bound` with ``d1 … d4`` of
-the comparison inequality (62) as corrected in docs/derivations/bipartite_switching.md (S6)), the
-residual sets and every Theorem 1 verdict.  Any safe-side constants give a valid comparison
-inequality, so these numbers are proved consequences of the stated constants.
+also a non-strict one.  From the stated constants and ``problem`` alone follow ``Tc_min = ln Ξ0 / d1``
+(``d1 = min(Ξ1, ρ)``, ``= ln Ξ0/Ξ1`` when ``ρ ≥ Ξ1``), ``Tf_max``
+(:func:`stability.settling.switched_fixed_time_bound` with ``d1 … d4`` of the comparison inequality
+(62) as corrected in docs/derivations/bipartite_switching.md (S6)), the residual sets and every
+Theorem 1 verdict; each derived bound is its float64 value padded by 1e-9 and rounded up to 12
+significant digits (:func:`~lmi_design.designs._bipartite_conditions.upper`), and ``T_c`` must
+exceed that ``Tc_min``.  Any safe-side constants give a valid comparison inequality, so these
+numbers are proved consequences of the stated constants.  Every number stated is proved: the
+certificate has no ``estimates``.  ``rebuild`` (:mod:`lmi_design.designs._bipartite_verify`)
+returns the exact conditions and re-derives every key of the certificate (its module docstring
+gives each comparison rule); any other key is refuted.
 
 **What is not proved** (stated in the certificate's ``assumptions``): the jump bound
 ``V(t_s) ≤ Ξ0 V(t_s⁻)`` (63) assumes that the error η is continuous at a switch, which holds only
@@ -52,6 +57,7 @@ from lmi_design.certificate import Certificate, toolbox_version
 from lmi_design.designs._bipartite_conditions import (
     BOUND_KEYS,
     DIGITS,
+    MAX_STEPS,
     STATED,
     comparison_from_constants,
     derived_bounds,
@@ -63,8 +69,7 @@ from lmi_design.designs._bipartite_conditions import (
 from lmi_design.designs._bipartite_report import (
     PAPER_VALUES,
     Outcome,
-    certificate_assumptions,
-    certificate_checks,
+    certificate_sections,
     condition_record,
     format_value,
     paper_comparison,
@@ -182,11 +187,13 @@ class Analysis:
         return "every condition of Theorem 1 holds"
 
 
-def analyse(spec: BipartiteSwitchingSpec, *, steps: Mapping[str, int] | None = None) -> Analysis:
+def analyse(spec: BipartiteSwitchingSpec, *, steps: Mapping[str, int] | None = None,
+            stated: Mapping[str, float] | None = None) -> Analysis:
     """Evaluate Theorem 1, state the constants and derive the bounds (no proof yet).
 
     ``steps`` moves stated constants by extra units of their last digit (safe direction); the
-    design uses it if a first rounding cannot be proved.
+    design uses it if a first rounding cannot be proved.  ``stated`` takes the constants as given
+    instead (verify: a certificate's, so that every other number is derived from what it states).
     """
     steps = dict(steps or {})
     result = check_theorem1(spec.topologies, spec.parameters)
@@ -194,9 +201,9 @@ def analyse(spec: BipartiteSwitchingSpec, *, steps: Mapping[str, int] | None = N
         bounds = {key: None for key in BOUND_KEYS}
         return Analysis(spec, result, None, None, result.conditions, bounds, None, None, steps)
     constants = float_constants(result, spec.topologies)
-    stated = stated_from(constants, steps)
-    if len(spec.topologies.names) == 1:
-        stated["Xi0"] = 1.0  # no switch: Ξ0 = 1 by definition, no condition to prove
+    if stated is None:
+        stated = stated_from(constants, steps, switches=len(spec.topologies.names) > 1)
+    stated = dict(stated)
     bounds, comparison, settling = derived_bounds(spec, stated)
     return Analysis(spec, result, constants, stated, stated_conditions(result, stated), bounds, comparison,
                     settling, steps)
@@ -215,10 +222,10 @@ class NotCertifiedError(InfeasibleError):
 
 
 def _draft(analysis: Analysis) -> Certificate:
+    s = certificate_sections(analysis, exact_conditions(analysis.spec, analysis.stated))
     return Certificate.create(
-        design="bipartite-switching", problem=analysis.spec.to_dict(), decision={}, gains={},
-        bounds=dict(analysis.bounds), assumptions=certificate_assumptions(analysis),
-        checks=certificate_checks(analysis),
+        design="bipartite-switching", problem=s.problem, decision={}, gains=s.gains, bounds=s.bounds,
+        estimates=s.estimates, assumptions=s.assumptions, checks=s.checks,
         solver={"name": "none", "version": toolbox_version(), "status": "closed-form",
                 "note": "no decision variables: constant exact conditions"},
     )
@@ -227,7 +234,7 @@ def _draft(analysis: Analysis) -> Certificate:
 def _certify(analysis: Analysis) -> Certificate:
     from lmi_design.verify import verify
 
-    for _ in range(4):
+    for _ in range(MAX_STEPS + 1):
         draft = _draft(analysis)
         report = verify(draft)
         if report.verified:
@@ -298,4 +305,5 @@ DESIGN = DesignEntry(
     rebuild=rebuild,
     example="bipartite_switching_kang2025.toml",
     scenario="sims.bipartite_certificate",
+    closed=True,
 )

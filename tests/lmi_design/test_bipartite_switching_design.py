@@ -369,7 +369,7 @@ def test_cli_config_errors(tmp_path, capsys) -> None:
     code, _, err = run(["bipartite-switching", "--topologies", str(bad)], capsys)
     assert code == 2 and "--topologies" in err
     code, _, err = run(["bipartite-switching", "--topologies", str(tmp_path / "missing.toml")], capsys)
-    assert code == 2 and "--topologies: cannot read" in err
+    assert code == 2 and "--topologies" in err and "cannot be read" in err
     config = tmp_path / "c.toml"
     config.write_text('topologies = "kang2024"\n[parameters]\n', encoding="utf-8")
     code, _, err = run(["bipartite-switching", "--config", str(config)], capsys)
