@@ -77,11 +77,12 @@ print("certificate for the paper's gains as given:", given.status)
 # ## The design: Theorem 1's gains, and only proved bounds
 #
 # `observer_gains = "theorem1"` (the default) raises $c_3$ and $\gamma_k$ to 1.1 times Theorem 1's
-# minimum and keeps every other gain. The certificate states $T_o$ (the DFTO) and
-# $T_{ic} - T_{ob}$ (tracking once the FTDO has converged). It does **not** state Theorem 2's
-# $T_{ob}$, nor $T_{ic}$ and $T$ that contain it: scaling $Q_i \to cQ_i$ leaves the theorem's
-# hypotheses unchanged but not its formula, which can be made as small as one likes, so it is not a
-# bound as printed.
+# minimum and keeps every other gain. The certificate's only time bound is $T_o$ (the DFTO; it rests
+# on Theorem 1 as the paper cites it, which its assumptions say). Every other number is an
+# *estimate*, each with its reason: Theorem 2's $T_{ob}$ (scaling $Q_i \to cQ_i$ leaves the
+# theorem's hypotheses unchanged but not its formula, which can be made as small as one likes, so it
+# is not a bound as printed), $T_{ic}$ and $T$ that contain it, and Theorem 3's $T_{ic} - T_{ob}$, the
+# time to reach a residual set that grows with $B_j = \sup|\dot x_{jd}|$, which is not shown finite.
 
 # %%
 spec = consensus_asde.ConsensusAsdeSpec.from_dict(config)
@@ -89,8 +90,10 @@ certificate = consensus_asde.design(spec)
 print("verify:", verify(certificate).verdict.value)
 for name, change in consensus_asde.changed_gains(spec.parameters, setting_from_certificate(certificate).params).items():
     print(f"  {name:<8} {fmt(change['given'])} -> {fmt(change['designed'])}")
-for key in ("T_o", "T_ic_minus_T_ob", "T_ob", "T_ic", "T"):
-    print(f"  {key:<16} {fmt(certificate.bounds[key])}")
+for key, value in certificate.bounds.items():
+    print(f"  bound     {key:<16} {fmt(value)}")
+for key, entry in certificate.estimates.items():
+    print(f"  estimate  {key:<16} {fmt(entry['value'])}")
 
 # %% [markdown]
 # ## The DFTO: the paper's $c_3$ against Theorem 1's

@@ -290,9 +290,10 @@ def _metrics(certificate: Any, setting: ConsensusSetting, measured: ConsensusMet
         "diverged_at": diverged_at, **measured.to_dict(),
         "bounds": {"T_o": bound, "dfto_time_over_T_o": (None if bound is None or measured.dfto_convergence_time
                                                         is None else measured.dfto_convergence_time / bound),
-                   "T_ic_minus_T_ob": certificate.bounds.get("T_ic_minus_T_ob"),
-                   "note": "T_ob (Theorem 2) is not a proved bound, so neither is T = T_o + T_ic: "
-                           "the tracking time has no certified bound to compare with"},
+                   "note": "T_o is the certificate's only time bound; T_ob (Theorem 2) and T_ic_minus_T_ob "
+                           "(Theorem 3) are estimates, so the tracking time has no certified bound to compare "
+                           "with"},
+        "estimates": {"T_ic_minus_T_ob": certificate.estimates.get("T_ic_minus_T_ob", {}).get("value")},
         "paper_comparison": paper_comparison(measured, bound_T_o=bound),
     }
 

@@ -54,8 +54,9 @@ __all__ = ["Xiong2025Bounds", "check_xiong2025_conditions", "ftdo_matrices", "th
            "xiong2025_bounds"]
 
 _T1, _T2, _T3 = "xiong2025 Theorem 1", "xiong2025 Theorem 2", "xiong2025 Theorem 3 (30)"
-# Which numbers of Xiong2025Bounds are proved (see its docstring): Theorem 2's T_ob is scale-dependent.
-_PROVED = {"T_o": True, "T_ob": False, "T_ic - T_ob": True, "T_ic": False, "T": False}
+# Which numbers of Xiong2025Bounds are proved (see its docstring): Theorem 2's T_ob is scale-dependent,
+# Theorem 3's T_ic - T_ob reaches a residual set that grows with B_j = sup|x'_jd|, not shown finite.
+_PROVED = {"T_o": True, "T_ob": False, "T_ic - T_ob": False, "T_ic": False, "T": False}
 
 
 def _verdict(ok: bool) -> Literal["holds", "fails"]:
@@ -310,11 +311,13 @@ class Xiong2025Bounds:
     T : float
         ``T_o + max_i T_ic``.
     proved : mapping of str to bool
-        Which of the numbers are proved bounds. ``T_o`` is (its derivation is checked in
-        docs/derivations/settling.md §3). ``T_ob`` is **not**: Theorem 2's formula changes under
+        Which of the numbers are proved bounds. ``T_o`` is, given Theorem 1 as cited from its
+        ref. [38] (the per-channel inequality and its time are checked in
+        docs/derivations/settling.md §1, §3). ``T_ob`` is **not**: Theorem 2's formula changes under
         ``Q_i → c Q_i``, which leaves the theorem's hypotheses unchanged, so it can be made
-        arbitrarily small and is not a bound as printed (docs/reconstruction/xiong2025.md). ``T_ic``
-        and ``T`` contain ``T_ob``: only their ``T_ob``-free parts are proved.
+        arbitrarily small and is not a bound as printed (docs/reconstruction/xiong2025.md). Nor is
+        ``T_ic − T_ob``: Theorem 3's time to a residual set that grows with ``B_j = sup|ẋ_jd|``,
+        which is assumed finite, not shown. ``T_ic`` and ``T`` contain both.
     """
 
     epsilon: float

@@ -1,9 +1,9 @@
-"""What the ``consensus-asde`` design reports: the certificate's records and the CLI's outcome.
+"""What the ``consensus-asde`` design reports: the certificate's sections and the CLI's outcome.
 
-The JSON record of a condition of xiong2025 Theorems 1–3, the certificate's ``checks`` (the ones
-:func:`lmi_design.designs._consensus_verify.rebuild` recomputes are :func:`verifiable_checks`) and
-``assumptions``, the CLI's :class:`Outcome` (``--json`` payload and text report) and the paper's
-claims for comparison (:data:`PAPER_CLAIMS`).  Nothing here computes a bound or decides whether a
+The JSON record of a condition of xiong2025 Theorems 1–3, the certificate's ``checks`` and
+``assumptions``, all of it as :func:`certificate_sections` (what the design writes and
+:func:`lmi_design.designs._consensus_verify.rebuild` recomputes), the CLI's :class:`Outcome`
+(``--json`` payload and text report) and the paper's claims for comparison (:data:`PAPER_CLAIMS`).  Nothing here computes a bound or decides whether a
 certificate is issued (:mod:`lmi_design.designs.consensus_asde`).
 """
 
@@ -15,6 +15,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 from lmi_design.certificate import Certificate
+from lmi_design.designs._closed_form import Sections
+from lmi_design.designs._consensus_spec import gains_from_parameters
 from stability.kang2025_theorem import ConditionCheck
 from stability.xiong2025_example import LeaderBounds, Xiong2025Parameters
 
@@ -22,9 +24,10 @@ if TYPE_CHECKING:
     from lmi_design.designs.consensus_asde import ConsensusAnalysis
 
 __all__ = ["PAPER_CLAIMS", "Outcome", "theorem_of", "condition_record", "changed_gains", "verifiable_checks",
-           "certificate_checks", "certificate_assumptions", "format_value"]
+           "certificate_checks", "certificate_assumptions", "certificate_sections", "format_value"]
 
-#: What xiong2025 §4 reports from its simulations (not bounds), next to the proved bounds they compare with.
+#: What xiong2025 §4 reports from its simulations (not bounds), next to our numbers they compare with:
+#: the bound ``T_o`` and the estimate ``T_ic_minus_T_ob``.
 PAPER_CLAIMS: Mapping[str, tuple[str, float]] = {
     "T_o": ("the DFTO converges within 1.2 s", 1.2),
     "T_ic_minus_T_ob": ("tracking within 2.3 s", 2.3),
@@ -111,11 +114,11 @@ def verifiable_checks(conditions: Sequence[ConditionCheck], given_conditions: Se
 
 def _guarantee(bounds: Mapping[str, Any]) -> str:
     return (f"Every follower's DFTO estimate equals the leader's state for t ≥ T_o = {bounds['T_o']:.6g} s "
-            f"(Theorem 1; ε ≥ {bounds['epsilon']:.6g}, λmin(L+B) ≥ {bounds['lambda_min']:.6g}), while the leader "
-            "stays within the leader bounds of the assumptions. Once the FTDO's estimates have converged (at a "
-            "time the certificate does not bound), the ASDE tracking error W of every follower enters the "
-            f"residual set of Theorem 3 (31) within T_ic − T_ob = {bounds['T_ic_minus_T_ob']:.6g} s (η ≥ "
-            f"{bounds['eta']:.6g}, ζ ≥ {bounds['zeta']:.6g}). T_ob, T_ic and T are not stated.")
+            f"(Theorem 1 as cited, see assumptions; ε ≥ {bounds['epsilon']:.6g}, λmin(L+B) ≥ "
+            f"{bounds['lambda_min']:.6g}), while the leader stays within the leader bounds of the assumptions. "
+            "Nothing is bounded after that: Theorem 2's T_ob is not a bound (it changes under Q → cQ), and "
+            "Theorem 3's T_ic − T_ob is the time to reach a residual set that grows with B_j = sup|ẋ_jd|, which "
+            "is not shown finite; both, and T_ic, T, are estimates, not guarantees.")
 
 
 def certificate_checks(analysis: ConsensusAnalysis) -> list:
@@ -125,6 +128,14 @@ def certificate_checks(analysis: ConsensusAnalysis) -> list:
     out.append({"name": "guarantee", "verdict": "INFO", "value": _guarantee(a.bounds),
                 "meaning": "what the conditions and the stated bounds give, under the assumptions"})
     return out
+
+
+def certificate_sections(analysis: ConsensusAnalysis) -> Sections:
+    """Everything a certificate of ``analysis`` (a certified one) holds: the design writes it,
+    ``rebuild`` recomputes it."""
+    a = analysis
+    return Sections(problem=a.spec.to_dict(), gains=gains_from_parameters(a.designed), bounds=a.bounds,
+                    estimates=a.estimates, assumptions=certificate_assumptions(a), checks=certificate_checks(a))
 
 
 def _leader_record(leader: LeaderBounds) -> dict:
@@ -147,19 +158,28 @@ def certificate_assumptions(analysis: ConsensusAnalysis) -> list:
          "statement": "N, B, D, M, H, Km are ours, not the paper's (xiong2025 takes them from its ref. [46], not "
                       "in the text); the leader bounds and ḡ = (1, 1/D) of σ depend on them",
          "value": {k: getattr(spec.arm, k) for k in ("N", "B", "D", "M", "H", "Km")}},
+        {"name": "T_o rests on Theorem 1",
+         "statement": "bounds.T_o = nμπ/ε rests on xiong2025 Theorem 1 as the paper cites it from its ref. [38], "
+                      "which the toolbox does not re-derive: that the γ_k and c_n terms dominate the leader's "
+                      "dynamics under the gain conditions (checked, theorem1.*), and that the n channels converge "
+                      "in cascade, each within the time of its own inequality once the lower ones have. Re-derived "
+                      "and tested: the per-channel inequality V̇ ≤ −εV^(1−1/(2μ)) − εV^(1+1/(2μ)) for the "
+                      "theorem's gains (docs/derivations/settling.md §3) and its settling time πμ/ε (li2025 "
+                      "Lemma 1, exact for the comparison system, §1)"},
         {"name": "T_ob not a bound",
          "statement": "Theorem 2's T_ob is scale-dependent (Q_i → cQ_i leaves its hypotheses unchanged and makes "
                       "it arbitrarily small) and is not a proved bound (docs/reconstruction/xiong2025.md, "
-                      "'Bounds'); T_ob, T_ic = T_ob + T_ic_minus_T_ob and T = T_o + max T_ic are therefore not "
-                      "stated. T_ic_minus_T_ob counts from the instant the FTDO has converged, which the "
-                      "certificate does not bound"},
+                      "'Bounds'); T_ob, T_ic = T_ob + T_ic_minus_T_ob and T = T_o + max T_ic are therefore "
+                      "estimates (their values with Q = I), not bounds"},
         {"name": "ASDE compensation",
          "statement": "Theorem 3's proof needs e(d − c) ≤ −e·d̃ (34)-(35); it holds for ASDE (and NBCDC, CDN) "
                       "but fails for ACDN, so the certificate is for ASDE only",
          "value": "asde"},
         {"name": "bounded command derivatives",
          "statement": "Theorem 3 assumes B_j = sup|ẋ_jd| finite; with μ1 < 1 the sig^μ1 terms of the command "
-                      "filters have unbounded slope at ξ = 0, so this is assumed, not shown",
+                      "filters have unbounded slope at ξ = 0, so this is assumed, not shown. The residual set Ω "
+                      "that T_ic_minus_T_ob reaches grows with B_j, so T_ic_minus_T_ob and its rates η, ζ are "
+                      "estimates, not bounds",
          "value": {"mu1": analysis.designed.mu1}},
         {"name": "DFTO not distributed",
          "statement": "the DFTO's γ term as printed, γ_k sign(ξ^i_k)·S_k with S_k = Σ_(m≤k) Σ_l |ξ^l_m|, uses "
@@ -174,14 +194,20 @@ def certificate_assumptions(analysis: ConsensusAnalysis) -> list:
                       "σ ≥ 0 (printed = 0), the companion matrices A1, A2"},
         {"name": "float64 closed forms",
          "statement": "no matrix conditions and no solver: the conditions are evaluated in float64 and every "
-                      "stated bound is its float64 value padded by 1e-9 and rounded to 6 significant digits on "
-                      "the safe side (rates down, times up)"},
+                      "stated bound (T_o, epsilon, lambda_min) is its float64 value padded by 1e-9 and rounded to "
+                      "6 significant digits on the safe side (rates down, times up); the estimates are float64 "
+                      "values"},
     ]
 
 
 # ---------------------------------------------------------------------------
 # The CLI's outcome
 # ---------------------------------------------------------------------------
+
+def _ours(analysis: ConsensusAnalysis, key: str) -> float | None:
+    """Our number for a paper's claim: the bound, or the estimate's value."""
+    return analysis.bounds[key] if key in analysis.bounds else analysis.estimates[key]["value"]
+
 
 def _values(check: ConditionCheck) -> str:
     return ", ".join(f"{k} = {format_value(float(v))}" for k, v in check.values.items())
@@ -205,11 +231,12 @@ class Outcome:
             "scenario": a.spec.scenario, "initial": a.spec.initial, "observer_gains": a.spec.observer_gains,
             "margin": a.spec.margin,
             "bounds": dict(a.bounds), "proved": {k: a.certified and a.bounds[k] is not None for k in a.bounds},
+            "estimates": {k: dict(v) for k, v in a.estimates.items()},
             "T_ob_formula": dict(a.formula) if a.formula is not None else None,
             "changed_gains": changed_gains(a.given, a.designed),
             "conditions": [{"name": c.name, **condition_record(c)} for c in a.conditions],
             "given_failing": [c.name for c in a.given_conditions if not c.holds],
-            "paper": ({k: {"paper": text, "paper_value": v, "ours": a.bounds[k]}
+            "paper": ({k: {"paper": text, "paper_value": v, "ours": _ours(a, k)}
                        for k, (text, v) in PAPER_CLAIMS.items()} if a.spec.is_paper_graph else None),
         }
 
@@ -245,25 +272,30 @@ class Outcome:
             lines.append(f"  the given (paper's) parameters fail: {', '.join(failing)}")
         lines.append("  bounds:" if a.certified else "  bounds (NOT certified: nothing below is proved for these gains):")
         proved = "proved: " if a.certified else ""
-        notes = {"T_o": f"{proved}every DFTO estimate is exact for t ≥ T_o (Theorem 1)",
-                 "T_ic_minus_T_ob": f"{proved}tracking settles within it once the FTDO has converged (Theorem 3)",
-                 "T_ob": "NOT stated: Theorem 2's T_ob is not a proved bound",
-                 "T_ic": "NOT stated: contains T_ob", "T": "NOT stated: contains T_ob"}
+        notes = {"T_o": f"{proved}every DFTO estimate is exact for t ≥ T_o (Theorem 1, as cited from its ref. [38])"}
         for key, value in a.bounds.items():
             time = key.startswith("T")
             shown = "—" if value is None else f"{value:.6g}{' s' if time else ''}"
-            note = notes.get(key, f"{proved}rounded down (the safe side)")
-            if value is None and key in ("T_o", "T_ic_minus_T_ob") or value is None and not time:
-                note = "undefined"
-            if key in ("T_ob", "T_ic", "T") and a.formula is not None:
-                note += f" (the printed formula with Q = I gives {a.formula[key]:.6g} s)"
+            note = "undefined" if value is None else notes.get(key, f"{proved}rounded down (the safe side)")
             label = key if time else f"{key} ≥"
             lines.append(f"    {label:<17}{shown:>12}  {note}")
+        lines.append("  estimates (NOT bounds):")
+        notes = {"T_ic_minus_T_ob": "Theorem 3: tracking reaches a residual set that grows with B_j (not shown "
+                                    "finite), once the FTDO has converged",
+                 "eta": "Theorem 3's rate η (enters only T_ic_minus_T_ob)",
+                 "zeta": "Theorem 3's rate ζ (enters only T_ic_minus_T_ob)",
+                 "T_ob": "Theorem 2's printed formula with Q = I: changes under Q → cQ",
+                 "T_ic": "contains T_ob", "T": "contains T_ob"}
+        for key, entry in a.estimates.items():
+            value, time = entry["value"], key.startswith("T")
+            shown = "—" if value is None else f"{value:.6g}{' s' if time else ''}"
+            lines.append(f"    {key:<17}{shown:>12}  {notes[key]}")
         if spec.is_paper_graph:
             lines.append("  the paper's claims (xiong2025 §4, observed in its simulations):")
             for key, (text, _) in PAPER_CLAIMS.items():
-                ours = a.bounds[key]
-                lines.append(f"    {text:<32} ours: {key} = " + ("—" if ours is None else f"{ours:.6g} s"))
+                ours = _ours(a, key)
+                kind = "bound" if key in a.bounds else "estimate"
+                lines.append(f"    {text:<32} ours: {key} = " + ("—" if ours is None else f"{ours:.6g} s ({kind})"))
         if a.status != "certified":
             lines.append(f"  {a.message()}")
         if self.certificate is not None:

@@ -21,20 +21,26 @@ dominate ``g_03·u_0 ≈ 1.2e3`` of our arm (docs/reconstruction/xiong2025.md, "
 
 **What is certified.**  A certificate is issued only if every required condition holds
 (``observer_mu_stated``, the printed ``μ ∈ (0, 1]`` that the paper's own ``μ = 2`` violates, and
-``ftdo_small_iota`` are reported but not required).  It states ``T_o`` (Theorem 1) and
-``T_ic_minus_T_ob`` (Theorem 3, counted from the FTDO's convergence) with the constants they follow
-from; ``T_ob``, ``T_ic`` and ``T`` are ``null``: Theorem 2's ``T_ob`` is not a proved bound.
+``ftdo_small_iota`` are reported but not required).  Its ``bounds`` hold ``T_o`` (Theorem 1) and the
+constants it follows from (``epsilon``, ``lambda_min``); ``T_o`` rests on Theorem 1 as xiong2025
+cites it from its ref. [38], which the toolbox does not re-derive (the assumption "T_o rests on
+Theorem 1").  Every other number is an *estimate* (``estimates``, each with its reason,
+:data:`~lmi_design.designs._consensus_verify.ESTIMATE_REASONS`): Theorem 2's ``T_ob`` is not
+invariant under the scaling ``Q → cQ`` of its own Lyapunov function, so it is no bound as printed,
+and ``T_ic``, ``T`` contain it; Theorem 3's ``T_ic_minus_T_ob`` (and its rates ``eta``, ``zeta``) is
+the time to reach a residual set that grows with ``B_j = sup|ẋ_jd|``, which may be infinite.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from lmi_design.certificate import Certificate, toolbox_version
+
+from lmi_design.certificate import Certificate
+from lmi_design.designs._closed_form import certify
 from lmi_design.designs._consensus_report import (
     PAPER_CLAIMS,
     Outcome,
-    certificate_assumptions,
-    certificate_checks,
+    certificate_sections,
     changed_gains,
     condition_record,
     format_value,
@@ -45,7 +51,7 @@ from lmi_design.designs._consensus_spec import (
     gains_from_parameters,
     parameters_from_gains,
 )
-from lmi_design.designs._consensus_verify import BOUND_KEYS, rebuild, stated_bounds
+from lmi_design.designs._consensus_verify import BOUND_KEYS, ESTIMATE_REASONS, rebuild, stated_numbers
 from lmi_design.registry import DesignEntry
 from stability.errors import InfeasibleError, SpecError
 from stability.kang2025_theorem import ConditionCheck
@@ -87,7 +93,10 @@ class ConsensusAnalysis:
     conditions, given_conditions : tuple of ConditionCheck
         :func:`~stability.xiong2025_conditions.check_xiong2025_conditions` for ``designed`` and ``given``.
     bounds : dict
-        The certificate's ``bounds`` (every value ``None`` when Theorem 2/3's bounds are undefined).
+        The certificate's ``bounds``: ``T_o``, ``epsilon``, ``lambda_min`` (every value ``None`` when
+        the bounds of Theorems 1-3 are undefined).
+    estimates : dict
+        The certificate's ``estimates``: ``{name: {"value", "reason"}}`` (values ``None`` when undefined).
     formula : dict or None
         Theorem 2's unproved ``T_ob``, ``T_ic``, ``T`` with ``Q = I``.
     bounds_error : str or None
@@ -96,8 +105,8 @@ class ConsensusAnalysis:
     Examples
     --------
     >>> a = analyse(ConsensusAsdeSpec.from_dict({}))
-    >>> a.status, round(a.designed.c_n, 2), a.bounds["T_o"], a.bounds["T_ob"]
-    ('certified', 1346.57, 18.7752, None)
+    >>> a.status, round(a.designed.c_n, 2), a.bounds["T_o"], round(a.estimates["T_ob"]["value"], 1)
+    ('certified', 1346.57, 18.7752, 9928.5)
     >>> a = analyse(ConsensusAsdeSpec.from_dict({"observer_gains": "as-given"}))
     >>> a.status, [c.name for c in a.gating_failures]
     ('not-certified', ['observer_c_n', 'observer_gamma_2', 'observer_gamma_3'])
@@ -111,6 +120,7 @@ class ConsensusAnalysis:
     conditions: tuple[ConditionCheck, ...]
     given_conditions: tuple[ConditionCheck, ...]
     bounds: dict
+    estimates: dict
     formula: dict | None
     bounds_error: str | None = None
 
@@ -150,12 +160,14 @@ def analyse(spec: ConsensusAsdeSpec) -> ConsensusAnalysis:
     conditions = check(designed)
     given_conditions = conditions if designed == given else check(given)
     try:
-        bounds, formula = stated_bounds(spec.network, designed)
+        bounds, estimates, formula = stated_numbers(spec.network, designed)
         error = None
     except SpecError as exc:
-        bounds, formula, error = {key: None for key in BOUND_KEYS}, None, str(exc)
+        bounds = {key: None for key in BOUND_KEYS}
+        estimates = {key: {"value": None, "reason": reason} for key, reason in ESTIMATE_REASONS.items()}
+        formula, error = None, str(exc)
     return ConsensusAnalysis(spec, given, designed, leader, spec.g_bar, conditions, given_conditions, bounds,
-                             formula, error)
+                             estimates, formula, error)
 
 
 class NotCertifiedError(InfeasibleError):
@@ -170,19 +182,8 @@ class NotCertifiedError(InfeasibleError):
 
 
 def _certify(analysis: ConsensusAnalysis) -> Certificate:
-    from lmi_design.verify import verify
-
-    draft = Certificate.create(
-        design="consensus-asde", problem=analysis.spec.to_dict(), decision={},
-        gains=gains_from_parameters(analysis.designed), bounds=dict(analysis.bounds),
-        assumptions=certificate_assumptions(analysis), checks=certificate_checks(analysis),
-        solver={"name": "none", "version": toolbox_version(), "status": "closed-form",
-                "note": "no decision variables: closed-form conditions and bounds of xiong2025 Theorems 1-3"},
-    )
-    report = verify(draft)
-    if not report.verified:  # the design and the verifier share every formula: this is a bug
-        raise InfeasibleError(f"the certificate could not be verified ({report.message})")
-    return draft.replace(verification=report.to_dict())
+    return certify(design="consensus-asde", sections=certificate_sections(analysis),
+                   note="no decision variables: closed-form conditions and bounds of xiong2025 Theorems 1-3")
 
 
 def design(spec: ConsensusAsdeSpec, *, solver: str | None = None) -> Certificate:
@@ -199,8 +200,8 @@ def design(spec: ConsensusAsdeSpec, *, solver: str | None = None) -> Certificate
     Examples
     --------
     >>> cert = design(ConsensusAsdeSpec.from_dict({"scenario": 2}))
-    >>> cert.bounds["T_o"], cert.bounds["T"], cert.gains["compensation"], cert.verification["verdict"]
-    (18.7752, None, 'asde', 'VERIFIED')
+    >>> cert.bounds["T_o"], "T" in cert.bounds, cert.gains["compensation"], cert.verification["verdict"]
+    (18.7752, False, 'asde', 'VERIFIED')
     """
     if solver is not None:
         raise SpecError("--solver", "consensus-asde solves nothing (closed-form conditions)")
@@ -226,4 +227,5 @@ DESIGN = DesignEntry(
     scenario="sims.xiong2025_certificate",
     examples={"1a": "consensus_asde_1a.toml", "1b": "consensus_asde_1b.toml", "2a": "consensus_asde_2a.toml",
               "2b": "consensus_asde_2b.toml"},
+    closed=True,
 )

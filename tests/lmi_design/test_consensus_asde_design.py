@@ -86,8 +86,8 @@ def test_certificate_gains_are_json_and_round_trip(certificate) -> None:
 
 # --- bounds ----------------------------------------------------------------------------------------
 
-def test_bounds_against_the_printed_formulas(certificate) -> None:
-    b = certificate.bounds
+def test_bounds_and_estimates_against_the_printed_formulas(certificate) -> None:
+    b, e = certificate.bounds, certificate.estimates
     mu, n = 2.0, 3
     eps = min(2.7 * (2 * LAMBDA) ** (1 - 1 / (2 * mu)), 7.8 * 5 ** (-1 / (2 * mu)) * (2 * LAMBDA) ** (1 + 1 / (2 * mu)))
     t_o = n * mu * math.pi / eps
@@ -96,25 +96,33 @@ def test_bounds_against_the_printed_formulas(certificate) -> None:
     tail = 2 / (zeta * 0.1) + 2 / (eta * (2 ** 0.75 - 1) * 0.5)
     # published (docs/reconstruction/xiong2025.md): 18.775 s, ε = 1.00396, 109.05 s, λmin = 0.1338
     assert round(t_o, 3) == 18.775 and round(eps, 5) == 1.00396 and round(tail, 2) == 109.05
-    for key, value, up in (("T_o", t_o, True), ("epsilon", eps, False), ("T_ic_minus_T_ob", tail, True),
-                           ("lambda_min", LAMBDA, False), ("eta", eta, False), ("zeta", zeta, False)):
+    for key, value, up in (("T_o", t_o, True), ("epsilon", eps, False), ("lambda_min", LAMBDA, False)):
         assert (b[key] >= value if up else b[key] <= value), key  # the safe side
         assert b[key] == pytest.approx(value, rel=2e-5), key
-    assert (b["T_o"], b["epsilon"], b["lambda_min"]) == (18.7752, 1.00396, 0.133801)
+    assert b == {"T_o": 18.7752, "epsilon": 1.00396, "lambda_min": 0.133801}  # nothing else is a bound
     assert round(b["lambda_min"], 4) == 0.1338
+    # not bounds: Theorem 3's time and rates, with their float64 values and a reason each
+    for key, value in (("T_ic_minus_T_ob", tail), ("eta", eta), ("zeta", zeta)):
+        assert e[key]["value"] == pytest.approx(value, rel=1e-12), key
+    assert "B_j" in e["T_ic_minus_T_ob"]["reason"] and "not a bound" in e["T_ic_minus_T_ob"]["reason"]
 
 
-def test_t_ob_is_never_stated(certificate, tmp_path) -> None:
+def test_t_ob_is_an_estimate_never_a_bound(certificate, tmp_path) -> None:
     path = write_certificate(certificate, tmp_path / "c.json")
     content = json.loads(path.read_text())
-    assert {k: content["bounds"][k] for k in ("T_ob", "T_ic", "T")} == {"T_ob": None, "T_ic": None, "T": None}
+    assert not {"T_ob", "T_ic", "T", "T_ic_minus_T_ob"} & set(content["bounds"])
+    estimates = content["estimates"]
+    assert round(estimates["T_ob"]["value"], 1) == 9928.5 and "Q_i → cQ_i" in estimates["T_ob"]["reason"]
+    assert estimates["T_ic"]["value"] == pytest.approx(estimates["T_ob"]["value"] + 109.0486, abs=1e-3)
+    assert estimates["T"]["value"] == pytest.approx(estimates["T_ic"]["value"] + 18.7752, abs=1e-3)
     formula = next(c for c in certificate.checks if c["name"] == "theorem2.T_ob_formula")
     assert formula["verdict"] == "INFO" and formula["value"]["proved"] is False
-    assert round(formula["value"]["T_ob"], 1) == 9928.5
-    assert formula["value"]["T_ic"] == pytest.approx(formula["value"]["T_ob"] + 109.0486, abs=1e-3)
+    assert formula["value"]["T_ob"] == estimates["T_ob"]["value"]
     names = {a["name"] for a in certificate.assumptions}
-    assert {"leader bounds", "T_ob not a bound", "ASDE compensation", "bounded command derivatives",
-            "DFTO not distributed", "arm constants"} <= names
+    assert {"leader bounds", "T_o rests on Theorem 1", "T_ob not a bound", "ASDE compensation",
+            "bounded command derivatives", "DFTO not distributed", "arm constants"} <= names
+    cited = next(a for a in certificate.assumptions if a["name"] == "T_o rests on Theorem 1")["statement"]
+    assert "ref. [38]" in cited and "does not re-derive" in cited
     statement = next(a for a in certificate.assumptions if a["name"] == "leader bounds")["statement"]
     assert "start-up transient is not covered" in statement
 
@@ -143,8 +151,9 @@ def test_verify_has_no_matrix_conditions_and_recomputes_everything(certificate) 
     report = verify(certificate)
     assert report.verified, report.message
     names = {c["name"] for c in report.claims}
-    assert {"gains.c_n", "gains.gamma", "bounds.T_o", "bounds.T_ob", "checks.theorem1.observer_c_n",
-            "checks.given.observer_c_n", "checks.theorem2.T_ob_formula", "certified"} <= names
+    assert {"gains.c_n", "gains.gamma", "bounds.T_o", "estimates.T_ob", "estimates.T_ic_minus_T_ob",
+            "checks.theorem1.observer_c_n", "checks.given.observer_c_n", "checks.theorem2.T_ob_formula",
+            "checks.guarantee", "problem", "assumptions", "certified"} <= names
 
 
 def _edit(certificate, field, edit):
@@ -157,9 +166,11 @@ def _edit(certificate, field, edit):
     ("bounds", lambda b: b.update(T_o=b["T_o"] * 0.999), "bounds.T_o"),
     ("bounds", lambda b: b.update(T_o=b["T_o"] * 1.001), "bounds.T_o"),
     ("bounds", lambda b: b.update(epsilon=1.004), "bounds.epsilon"),
-    ("bounds", lambda b: b.update(T_ic_minus_T_ob=100.0), "bounds.T_ic_minus_T_ob"),
+    ("bounds", lambda b: b.update(T_ic_minus_T_ob=109.049), "bounds.T_ic_minus_T_ob"),
     ("bounds", lambda b: b.update(T_ob=9928.5), "bounds.T_ob"),
-    ("bounds", lambda b: b.pop("T"), "bounds.T"),
+    ("bounds", lambda b: b.pop("lambda_min"), "bounds.lambda_min"),
+    ("estimates", lambda e: e["T_ic_minus_T_ob"].update(value=100.0), "estimates.T_ic_minus_T_ob"),
+    ("estimates", lambda e: e.pop("T"), "estimates.T"),
     ("gains", lambda g: g.update(c_n=1300.0), "gains.c_n"),
     ("gains", lambda g: g["gamma"].__setitem__(2, 1600.0), "gains.gamma"),
     ("gains", lambda g: g["K"][0].__setitem__(0, 2.0), "gains.K"),
@@ -198,8 +209,9 @@ def test_each_example_certifies_and_verifies(example, tmp_path, capsys) -> None:
     assert payload["status"] == "certified" and payload["certificate"] == str(cert)
     problem = read_certificate(cert).problem
     assert (problem["scenario"], problem["initial"]) == (int(example[0]), example[1])
-    assert payload["bounds"]["T_ob"] is None and payload["proved"]["T_o"] and not payload["proved"]["T"]
+    assert "T_ob" not in payload["bounds"] and payload["proved"]["T_o"]
     assert payload["bounds"] == read_certificate(cert).bounds
+    assert payload["estimates"] == read_certificate(cert).estimates
     code, out, _ = run(["verify", str(cert), "--json"], capsys)
     assert code == 0 and json.loads(out)["verdict"] == "VERIFIED"
 
@@ -210,7 +222,7 @@ def test_default_text_report(tmp_path, capsys, monkeypatch) -> None:
     assert code == 0 and (tmp_path / "consensus-asde.cert.json").exists()
     assert out.startswith("certified: consensus-asde.cert.json") and "λmin(L+B) = 0.133802" in out
     assert "c_3             10 → 1346.57" in out and "γ_3" in out
-    assert "NOT stated" in out and "9928.46" in out and "1.2 s" in out and "2.3 s" in out
+    assert "estimates (NOT bounds)" in out and "9928.46" in out and "1.2 s" in out and "2.3 s" in out
     assert "observer_mu_stated    FAILS   no" in out
 
 
