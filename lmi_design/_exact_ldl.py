@@ -21,6 +21,21 @@ multiplies and divides the multi-thousand-bit minors several times faster
 (measured: 4.7x at n = 150, see ``docs/verification.md``).  Results are
 converted back to ``int`` so callers never see the difference.
 
+The cost of the elimination is not bounded by ``n`` alone: the minors of
+order ``k`` have about ``k`` times the bits of the entries, so a matrix whose
+entries span ``S`` binary orders of magnitude costs about ``n³ · (n·S)^1.6``
+word operations (measured: a 128 × 128 matrix with entries from 1e-300 to
+1e300 took 12 s where the same matrix without the spread took 0.5 s).  The
+elimination therefore carries a *work budget*, checked before every step:
+updating one entry whose operands have ``b`` bits is charged
+``1 + (b/64)^1.585`` units (one unit ≈ one 64-bit word product, Karatsuba's
+exponent), and a step that would take the total past the budget is not
+taken.  The answer is then undecided (``exhausted``), never a guess; the
+default budget (:data:`WORK_BUDGET`) admits every ``n <= 150`` matrix of
+full 53-bit mantissas without a spread (the documented range of the tier)
+and stops any input within about 10 s with gmpy2 (about 40 s with Python
+ints, which are 4-5 times slower on large numbers).
+
 Examples
 --------
 >>> import numpy as np
@@ -49,27 +64,68 @@ except ImportError:  # exercised by test_works_without_gmpy2
     _gmpy2 = None
     _MPZ = int
 
-__all__ = ["HAVE_GMPY2", "LeadingMinorResult", "leading_minors_positive", "exact_tier"]
+__all__ = ["HAVE_GMPY2", "WORK_BUDGET", "LeadingMinorResult", "leading_minors_positive", "exact_tier", "entry_cost"]
 
 #: Whether the exact tier runs on GMP integers.
 HAVE_GMPY2 = _gmpy2 is not None
 
+#: Default work budget of one elimination (units of :func:`entry_cost`).  Calibrated on this
+#: project's 2-core machine: a dense 150 × 150 matrix of 53-bit entries needs 1.4e8 units
+#: (6 s with gmpy2, 28 s with Python ints); 3e8 leaves room for 2x, and the slowest unit
+#: measured (big operands with Python ints) makes 3e8 units about 40 s, with gmpy2 about 10 s.
+WORK_BUDGET = 3.0e8
 
-def exact_tier(target: Target) -> TierOutcome:
-    """Decide ``A ≻ 0`` by Sylvester's criterion; always decides.
+#: Karatsuba's exponent log2(3): the cost of a product of two b-bit numbers grows like b^1.585
+#: in CPython; GMP is faster on large numbers, so the model is conservative for it.
+_KARATSUBA = math.log2(3)
 
-    ``details``: ``min_ldl_pivot`` (smallest LDLᵀ pivot of ``A``, rounded to
-    nearest), ``max_minor_bits``, ``integer_backend`` and, on refutation,
-    ``failed_minor_order``.
+
+def entry_cost(bits: int) -> float:
+    """Work units charged for updating one entry whose operands have ``bits`` bits.
+
+    ``1`` for the interpreter's overhead of one update (small numbers) plus
+    ``(bits/64)^1.585`` for the two products and the exact division on
+    multi-word numbers.
+
+    Examples
+    --------
+    >>> entry_cost(0), entry_cost(64), round(entry_cost(1024))
+    (1.0, 2.0, 82)
+    """
+    return 1.0 + (bits / 64.0) ** _KARATSUBA
+
+
+def exact_tier(target: Target, *, work_budget: float = WORK_BUDGET) -> TierOutcome:
+    """Decide ``A ≻ 0`` by Sylvester's criterion, within ``work_budget``.
+
+    Decides every case whose elimination fits the budget (see the module
+    docstring); otherwise neither ``verified`` nor a ``witness`` is set and
+    ``note`` says where the elimination stopped and why.
+
+    ``details``: ``min_ldl_pivot`` (smallest LDLᵀ pivot of ``A`` met, rounded
+    to nearest), ``max_minor_bits``, ``integer_backend``, ``exact_work``
+    (units spent) and, on refutation, ``failed_minor_order``; when the budget
+    ran out, ``exact_stopped_at_order`` and ``exact_work_budget``.
     """
     K, s = target.integer_form()
-    res = leading_minors_positive(K)
+    res = leading_minors_positive(K, work_budget=work_budget)
     ratios = [rat.nearest(s * Fraction(r)) if math.isfinite(r) else r for r in res.pivot_ratios]
     extra: dict[str, DetailValue] = {
         "min_ldl_pivot": min(ratios),
         "max_minor_bits": res.max_bits,
         "integer_backend": res.backend,
+        "exact_work": float(res.work),
     }
+    if res.exhausted:
+        k = len(res.pivot_ratios)
+        extra["exact_stopped_at_order"] = k
+        extra["exact_work_budget"] = float(work_budget)
+        return TierOutcome(
+            note=f"the exact LDLᵀ stopped after {k} of {target.n} leading principal minors (all positive): "
+            f"its next step, on integers of {res.next_bits} bits, would take the work past the budget of "
+            f"{work_budget:.3g} units (spent {res.work:.3g}; exact_work_budget= raises it)",
+            details=extra,
+        )
     if res.failed_order is None:
         return TierOutcome(
             verified=True,
@@ -84,10 +140,15 @@ def exact_tier(target: Target) -> TierOutcome:
     if res.witness is None or target.form_int(np.array(res.witness, dtype=object)) > 0:
         raise ArithmeticError("exact witness failed its own check (internal error)")
     fw = _float_witness_from_int(target, res.witness)
+    assert res.failed_pivot is not None
+    # The pivot of A is s·minor_k/minor_{k-1}: printed from the exact rational, since its float
+    # rounding overflows (-inf) or underflows (-0) for the wide-ranged matrices that end up here.
+    minor, previous = res.failed_pivot
+    pivot = s * Fraction(int(minor), int(previous))
     return TierOutcome(
         witness=fw if fw is not None else k,
         why=f"the leading principal minor of A of order {k} is <= 0 in exact "
-        f"arithmetic (pivot ≈ {ratios[k - 1]:.3g})",
+        f"arithmetic (pivot {'= 0' if pivot == 0 else '≈ ' + rat.describe(pivot)})",
         details=extra,
     )
 
@@ -129,6 +190,18 @@ class LeadingMinorResult:
         Bit length of the largest pivot met (cost indicator).
     backend : str
         ``"gmpy2"`` or ``"python-int"``: the integer type used.
+    exhausted : bool
+        ``True`` if the work budget stopped the elimination: then
+        ``failed_order`` is ``None`` but nothing is decided; the minors of
+        orders ``1 … len(pivot_ratios)`` are positive.
+    work : float
+        Work units spent (:func:`entry_cost` per entry update).
+    next_bits : int
+        When ``exhausted``: bit length of the largest integer the step not
+        taken would have multiplied; else 0.
+    failed_pivot : tuple of int or None
+        For a failure at order ``k + 1``: ``(minor_{k+1}, minor_k)``, whose
+        quotient is the failing LDLᵀ pivot of ``K``, exactly.
     """
 
     failed_order: int | None
@@ -136,6 +209,10 @@ class LeadingMinorResult:
     witness: tuple[int, ...] | None
     max_bits: int
     backend: str
+    exhausted: bool = False
+    work: float = 0.0
+    next_bits: int = 0
+    failed_pivot: tuple[int, int] | None = None
 
 
 def _ratio(p: int, q: int) -> float:
@@ -145,13 +222,29 @@ def _ratio(p: int, q: int) -> float:
         return math.inf if (p > 0) == (q > 0) else -math.inf
 
 
-#: Below this estimated minor size (bits) Python ints beat gmpy2's mpz: the
-#: per-object overhead dominates for small numbers (measured: a 150 x 150
-#: path Laplacian takes 0.15 s with int, 0.54 s with mpz).
-_MPZ_THRESHOLD_BITS = 4096
+#: Python ints beat gmpy2's mpz on small numbers (the per-object overhead dominates: a 150 x 150
+#: path Laplacian, minors of 8 bits, takes 0.18 s with int and 0.51 s with mpz) and lose on large
+#: ones (at 1000 bits mpz multiplies 4x faster, at 10 000 bits 16x).  By default the elimination
+#: starts on ints and moves the active rows to mpz once an integer in them passes this size.
+_MPZ_SWITCH_BITS = 1024
 
 
-def leading_minors_positive(K: np.ndarray, *, use_gmpy2: bool | None = None) -> LeadingMinorResult:
+def _bits(x: Any) -> int:
+    return x.bit_length()  # int and mpz alike, of |x|
+
+
+def _charge(bits: int, python_int: bool) -> float:
+    """:func:`entry_cost`, or, for big numbers left on Python ints (gmpy2 absent or refused), a
+    charge that keeps the budget's wall time: CPython multiplies about 4x slower than GMP at these
+    sizes and divides in quadratic time (measured: 3.7 s to divide 2 Mbit by 1 Mbit, GMP 0.03 s)."""
+    if python_int and bits > _MPZ_SWITCH_BITS:
+        return 1.0 + 4.0 * (bits / 64.0) ** _KARATSUBA + (bits / 64.0) ** 2 / 2.0
+    return entry_cost(bits)
+
+
+def leading_minors_positive(
+    K: np.ndarray, *, use_gmpy2: bool | None = None, work_budget: float = WORK_BUDGET
+) -> LeadingMinorResult:
     """Sylvester's test on an exactly symmetric integer matrix, by Bareiss.
 
     Fraction-free (Bareiss) elimination without pivoting: after step ``k``
@@ -162,14 +255,26 @@ def leading_minors_positive(K: np.ndarray, *, use_gmpy2: bool | None = None) -> 
     the frozen pivot rows by fraction-free back substitution (Cramer's rule
     guarantees the divisions are exact).
 
+    Before each step its work is charged: the entries it updates times
+    :func:`entry_cost` of the largest bit length in the active triangle
+    (tracked row by row, so a row of huge numbers is seen before it is
+    multiplied, not when it becomes the pivot row).  A step that would take
+    the total past ``work_budget`` is not taken and the result is
+    ``exhausted``: undecided, with every minor met so far positive.
+
     Parameters
     ----------
     K : numpy.ndarray
         Square, exactly symmetric object array of ints.
     use_gmpy2 : bool or None, keyword-only
-        Force the integer type; by default GMP integers are used when
-        gmpy2 is installed and the minors are expected to be large
-        (n times the largest entry's bit length above 4096 bits).
+        Force the integer type (``True``: GMP integers throughout, when
+        gmpy2 is installed; ``False``: Python ints throughout).  By default
+        Python ints are used until an integer of the active rows passes
+        1024 bits, then GMP integers (when gmpy2 is installed).
+    work_budget : float, keyword-only
+        Most work units to spend (``math.inf``: no limit).  Without GMP
+        integers, big numbers are charged more (see ``_charge``), so that
+        the budget stands for about the same time.
 
     Returns
     -------
@@ -181,31 +286,53 @@ def leading_minors_positive(K: np.ndarray, *, use_gmpy2: bool | None = None) -> 
     >>> r = leading_minors_positive(np.array([[1, 2], [2, 4]], dtype=object))
     >>> r.failed_order, r.witness
     (2, (-2, 1))
+    >>> r = leading_minors_positive(np.array([[2, 1], [1, 2]], dtype=object), work_budget=0.5)
+    >>> r.exhausted, r.failed_order, r.pivot_ratios
+    (True, None, (2.0,))
     """
     n = K.shape[0]
-    if use_gmpy2 is None:
-        bits = max(int(x).bit_length() for x in K.ravel())
-        use_gmpy2 = n * bits > _MPZ_THRESHOLD_BITS
-    conv = _MPZ if use_gmpy2 else int
-    backend = "gmpy2" if conv is not int else "python-int"
+    big = _MPZ if (HAVE_GMPY2 and use_gmpy2 is not False) else None
+    switch_bits = -1 if use_gmpy2 else _MPZ_SWITCH_BITS  # -1: move to mpz before the first step
+    on_mpz = False
     S = np.empty((n, n), dtype=object)
     for i in range(n):
-        S[i, i:] = [conv(int(x)) for x in K[i, i:]]
-    prev = conv(1)
+        S[i, i:] = [int(x) for x in K[i, i:]]
+    # row_bits[i]: largest bit length in the active part S[i, i:] of row i
+    row_bits = [max(map(_bits, S[i, i:])) for i in range(n)]
+    prev: Any = 1
     ratios: list[float] = []
     max_bits = 0
+    work = 0.0
+
+    def result(failed: int | None, **more: Any) -> LeadingMinorResult:
+        backend = "gmpy2" if on_mpz else "python-int"
+        return LeadingMinorResult(failed, tuple(ratios), more.pop("witness", None), max_bits, backend,
+                                  work=work, **more)
+
     for k in range(n):
+        bits = max(row_bits[k:])
+        if big is not None and not on_mpz and bits > switch_bits:
+            for i in range(k, n):
+                S[i, i:] = [big(x) for x in S[i, i:]]
+            prev, on_mpz = big(prev), True
         p = S[k, k]
         max_bits = max(max_bits, int(p).bit_length())
         ratios.append(_ratio(p, prev))
         if p <= 0:
-            return LeadingMinorResult(k + 1, tuple(ratios), _witness(S, k), max_bits, backend)
+            return result(k + 1, witness=_witness(S, k), failed_pivot=(int(p), int(prev)))
+        updates = (n - k - 1) * (n - k) // 2
+        if updates:
+            cost = updates * _charge(bits, python_int=not on_mpz)
+            if work + cost > work_budget:
+                return result(None, exhausted=True, next_bits=bits)
+            work += cost
         pivot_row = S[k]
         for i in range(k + 1, n):
             # a_ij <- (a_kk a_ij - a_ik a_kj) / a_{k-1,k-1}, exact division
             S[i, i:] = (p * S[i, i:] - pivot_row[i] * pivot_row[i:]) // prev
+            row_bits[i] = max(map(_bits, S[i, i:]))
         prev = p
-    return LeadingMinorResult(None, tuple(ratios), None, max_bits, backend)
+    return result(None)
 
 
 def _witness(S: np.ndarray, k: int) -> tuple[int, ...]:

@@ -36,6 +36,8 @@ __all__ = [
     "integer_matrix",
     "integer_vector",
     "quadratic_form",
+    "exponent_spread",
+    "describe",
 ]
 
 #: Unit roundoff of binary64 with rounding to nearest, u = 2^-53.
@@ -192,3 +194,90 @@ def quadratic_form(K: np.ndarray, x: np.ndarray) -> int:
     """
     y = K.dot(x)
     return int(x.dot(y))
+
+
+def exponent_spread(K: np.ndarray) -> float:
+    """The binary exponent spread ``log2(max |x| / min |x|)`` over the nonzero entries of ``K``.
+
+    It is what makes exact elimination expensive: the integer form of a matrix whose entries span
+    ``S`` binary orders of magnitude has entries of ``S + 53`` bits (float input), and the minors
+    of order ``k`` have about ``k`` times as many.  A scale common to all entries cancels, so the
+    spread of ``A`` and of its integer form ``K`` (``A = s·K``) are the same number.
+
+    Parameters
+    ----------
+    K : numpy.ndarray
+        float64 array, or object array of ``int`` (including ``gmpy2.mpz``) / ``Fraction``.
+
+    Returns
+    -------
+    float
+        ``0.0`` when fewer than two distinct nonzero magnitudes exist.  ``math.log2`` of a Python
+        int is accurate to a few ulps at any size, which is far finer than any limit compared with.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> exponent_spread(np.array([[1.0, 0.0], [0.0, 2.0**-40]]))
+    40.0
+    >>> from fractions import Fraction
+    >>> exponent_spread(np.array([Fraction(1, 8), 4, 0], dtype=object))
+    5.0
+    """
+    flat = np.asarray(K).ravel()
+    if flat.dtype == np.float64:
+        nonzero = np.abs(flat[flat != 0])
+        if nonzero.size == 0:
+            return 0.0
+        return float(np.log2(nonzero.max()) - np.log2(nonzero.min()))
+    logs = [_log2_abs(x) for x in flat if x != 0]
+    return max(logs) - min(logs) if logs else 0.0
+
+
+def _log2_abs(x: object) -> float:
+    if isinstance(x, Fraction):
+        return math.log2(abs(x.numerator)) - math.log2(x.denominator)
+    return math.log2(abs(int(x)))
+
+
+def _decimal_exponent(a: Fraction) -> int:
+    """``floor(log10(a))`` for ``a > 0``, exactly (a float estimate corrected by exact comparisons)."""
+    e = math.floor((math.log2(a.numerator) - math.log2(a.denominator)) * math.log10(2))
+    while a >= Fraction(10) ** (e + 1):
+        e += 1
+    while a < Fraction(10) ** e:
+        e -= 1
+    return e
+
+
+def describe(q: Fraction | int, digits: int = 3) -> str:
+    """``q`` in scientific notation with ``digits`` significant digits, also beyond float64's range.
+
+    Messages print exact numbers through this: a pivot of ``-3·10^400`` overflows a float, and
+    ``f"{float:.3g}"`` would print ``-inf`` — a wrong size and, for ``0 < |q| < 5e-324``, ``0`` with
+    the sign lost.  Numbers inside the float range print as ``f"{x:.{digits}g}"`` does; the others
+    are rounded exactly (half to even on the last digit).
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> describe(Fraction(-13, 10) * 10**370), describe(Fraction(1, 3) * Fraction(1, 10**400))
+    ('-1.3e+370', '3.33e-401')
+    >>> describe(Fraction(-1, 2)), describe(0)
+    ('-0.5', '0')
+    """
+    q = Fraction(q)
+    if q == 0:
+        return "0"
+    f = nearest(q)
+    if math.isfinite(f) and f != 0 and abs(q) >= Fraction(2.0**-1022):  # a normal float: the usual form
+        return f"{f:.{digits}g}"
+    a = abs(q)
+    e = _decimal_exponent(a)
+    mantissa = round(a * Fraction(10) ** (digits - 1 - e))
+    if mantissa >= 10**digits:  # rounding carried into a new digit (9.995 -> 10.0)
+        mantissa //= 10
+        e += 1
+    text = str(mantissa).rstrip("0") or "0"
+    body = text[0] + ("." + text[1:] if len(text) > 1 else "")
+    return f"{'-' if q < 0 else ''}{body}e{e:+03d}"

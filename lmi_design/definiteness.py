@@ -20,8 +20,16 @@ result it cannot bound*.  A proof is attempted by three tiers, in order:
 ``exact-ldl``
     For ``n <= exact_max_size``: Sylvester's criterion on the exact rational
     matrix, by fraction-free (Bareiss) integer elimination.  Decides every
-    case; a failing leading minor yields an exactly checked witness vector
-    (or, if no float64 vector can carry it, the order of that minor).
+    case it can afford; a failing leading minor yields an exactly checked
+    witness vector (or, if no float64 vector can carry it, the order of that
+    minor).  Its cost grows with the size of the numbers, not only with
+    ``n``, so it is bounded twice (issue 19): it is skipped when the binary
+    exponent spread of ``A``'s nonzero entries, ``log2(max |a_ij| / min
+    |a_ij|)``, exceeds ``stability.limits.current().max_spread`` (the flag
+    ``--max-spread``), and it stops when its work budget runs out
+    (``exact_work_budget``, see :mod:`lmi_design._exact_ldl`).  Either way the
+    answer is ``INCONCLUSIVE`` with the reason; a decided answer is never
+    changed.
 
 A fourth tier name, ``input``, marks verdicts read off the entries directly
 (a diagonal entry of ``A`` that is <= 0).
@@ -56,19 +64,24 @@ Examples
 from __future__ import annotations
 
 import enum
+import math
+import numbers
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from fractions import Fraction
 from types import MappingProxyType
-from typing import Any, Literal, Mapping
+from typing import Any, Iterator, Literal, Mapping
 
 import numpy as np
 
-from stability.errors import MatrixValidationError
+from stability import limits
+from stability.errors import MatrixValidationError, SpecError
 
 from . import _rational as rat
 from ._enclosure import enclosure_tier
 from ._enclosure_reject import enclosure_reject
-from ._exact_ldl import exact_tier
+from ._exact_ldl import WORK_BUDGET, exact_tier
 from ._float_reject import float_reject
 from ._target import DetailValue, Target, TierOutcome
 from ._validation import check_margin, check_size, validate_matrix
@@ -82,6 +95,7 @@ __all__ = [
     "prove_positive_definite",
     "prove_negative_definite_enclosure",
     "prove_positive_definite_enclosure",
+    "exact_work_pool",
 ]
 
 Tier = Literal["float-eigen", "rump-cholesky", "exact-ldl", "input", "rump-cholesky-enclosure", "enclosure-witness"]
@@ -162,6 +176,53 @@ class DefinitenessProof:
         return self.verdict is Verdict.VERIFIED
 
 
+# The work left to the exact tier in the enclosing exact_work_pool block (a one-item list, so that
+# each run can take its share out of it), or None outside any pool.
+_POOL: ContextVar[list[float] | None] = ContextVar("exact_work_pool", default=None)
+
+
+@contextmanager
+def exact_work_pool(total: float = 4 * WORK_BUDGET) -> Iterator[None]:
+    """Share one exact-tier work budget among every proof in the block.
+
+    Each proof's exact tier is bounded on its own (``exact_work_budget``);
+    a certificate with many conditions could still add those bounds up to
+    minutes.  Inside this block every exact run takes what it spends out of
+    ``total``, and once it is spent the remaining ones answer
+    ``INCONCLUSIVE``, saying so.  Decided answers are never changed.
+
+    Parameters
+    ----------
+    total : float
+        Work units for the whole block (see :func:`lmi_design._exact_ldl.entry_cost`);
+        the default is four times the budget of one proof.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fractions import Fraction
+    >>> M = np.array([[1, 1], [1, 1 + Fraction(1, 2**60)]], dtype=object)   # only the exact tier decides it
+    >>> prove_positive_definite(M).verdict
+    <Verdict.VERIFIED: 'VERIFIED'>
+    >>> with exact_work_pool(0.5):
+    ...     p = prove_positive_definite(M)
+    >>> p.verdict, "shared by this verification" in p.message
+    (<Verdict.INCONCLUSIVE: 'INCONCLUSIVE'>, True)
+    """
+    total = _check_work_budget(total, "exact_work_pool")
+    token = _POOL.set([total])
+    try:
+        yield
+    finally:
+        _POOL.reset(token)
+
+
+def _check_work_budget(value: Any, name: str = "exact_work_budget") -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or math.isnan(value) or value <= 0:
+        raise SpecError(name, f"expected a number of work units > 0 (math.inf: no limit), got {value!r}")
+    return float(value)
+
+
 def _fmt_margin(margin: Any) -> str:
     if isinstance(margin, (float, np.floating)):
         return repr(float(margin))
@@ -187,6 +248,7 @@ def _prove(
     exact_max_size: int,
     claim: str,
     positive: bool,
+    work_budget: float = WORK_BUDGET,
 ) -> DefinitenessProof:
     """Decide ``M ≺ −margin·I`` for a validated ``M`` (``M`` is ``−M_user``
     for a positive claim); ``positive`` only changes the wording."""
@@ -234,23 +296,52 @@ def _prove(
     if rump.verified:
         return decided("rump-cholesky", rump)
 
+    def undecided(tier: Tier, why: str, *more: dict[str, DetailValue]) -> DefinitenessProof:
+        notes = [rump.note, eig.note, why]
+        return DefinitenessProof(
+            verdict=Verdict.INCONCLUSIVE,
+            tier=tier,
+            claim=claim,
+            margin_proved=None,
+            details=_details(base, rump.details, *more),
+            witness=None,
+            message=f"{claim} could not be decided: " + "; ".join(x for x in notes if x) + ".",
+        )
+
     # --- tier (c): exact Sylvester test ------------------------------------
-    if n <= exact_max_size:
-        return decided("exact-ldl", exact_tier(target), rump.details)
-    notes = [rump.note, eig.note, f"n = {n} > exact_max_size = {exact_max_size}"]
-    return DefinitenessProof(
-        verdict=Verdict.INCONCLUSIVE,
-        tier="rump-cholesky",
-        claim=claim,
-        margin_proved=None,
-        details=_details(base, rump.details),
-        witness=None,
-        message=f"{claim} could not be decided: " + "; ".join(x for x in notes if x) + ".",
-    )
+    if n > exact_max_size:
+        return undecided("rump-cholesky", f"n = {n} > exact_max_size = {exact_max_size}")
+    # The spread of A's entries, read on its integer form A = s·K (the scale cancels): the bits of
+    # the minors, and with them the cost, grow like n times it.  Past the limit the tier is not
+    # started at all, so a forged 1e-300 … 1e300 matrix costs a scan of its entries, not minutes.
+    K, _ = target.integer_form()
+    spread = rat.exponent_spread(K)
+    spread_detail: dict[str, DetailValue] = {"exponent_spread": round(spread, 1)}
+    limit = limits.current().max_spread
+    if spread > limit:
+        return undecided(
+            "rump-cholesky",
+            f"the exact tier was not run: the nonzero entries of A span a binary exponent spread of "
+            f"{spread:.1f} bits (log2 of largest over smallest magnitude), past the limit max_spread = "
+            f"{limit} ({limits.FLAGS['max_spread']} to raise it)",
+            spread_detail,
+        )
+    pool = _POOL.get()
+    budget = work_budget if pool is None else min(work_budget, pool[0])
+    exact = exact_tier(target, work_budget=budget)
+    if pool is not None:
+        pool[0] -= float(exact.details.get("exact_work", 0.0))
+    if exact.verified or exact.witness is not None:
+        return decided("exact-ldl", exact, rump.details, spread_detail)
+    note = exact.note
+    if pool is not None and budget < work_budget:
+        note += " — the rest of the work budget shared by this verification (exact_work_pool)"
+    return undecided("exact-ldl", note, spread_detail, exact.details)
 
 
 def prove_negative_definite(
-    M: np.ndarray, *, margin: float | int | Fraction = 0.0, exact_max_size: int = 150
+    M: np.ndarray, *, margin: float | int | Fraction = 0.0, exact_max_size: int = 150,
+    exact_work_budget: float = WORK_BUDGET,
 ) -> DefinitenessProof:
     """Prove or refute ``M ≺ −margin·I`` (strict), rigorously.
 
@@ -265,20 +356,28 @@ def prove_negative_definite(
     exact_max_size : int, keyword-only
         Largest ``n`` for the exact tier (its cost grows like n³ big-integer
         operations on n·bits-bit numbers).
+    exact_work_budget : float, keyword-only
+        Most work the exact tier may spend, in the units of
+        :func:`lmi_design._exact_ldl.entry_cost` (``math.inf``: no limit).
+        The default admits every ``n <= 150`` matrix of 53-bit entries
+        without an exponent spread and stops any input within seconds.
+        The exact tier is also skipped when the exponent spread of ``A``'s
+        entries exceeds ``stability.limits.current().max_spread``.
 
     Returns
     -------
     DefinitenessProof
         ``VERIFIED`` means ``M + ε·I ≺ 0`` is a theorem about the exact input;
         ``REFUTED`` means it is false (with an exactly checked witness);
-        ``INCONCLUSIVE`` claims nothing.
+        ``INCONCLUSIVE`` claims nothing (its message says why: ``n`` too
+        large, the spread past ``max_spread``, or the work budget spent).
 
     Raises
     ------
     MatrixValidationError
         Bad matrix (before any arithmetic).
     SpecError
-        Bad ``margin`` or ``exact_max_size``.
+        Bad ``margin``, ``exact_max_size`` or ``exact_work_budget``.
 
     Examples
     --------
@@ -296,16 +395,25 @@ def prove_negative_definite(
     >>> p = prove_negative_definite(M)
     >>> p.verdict, p.tier
     (<Verdict.REFUTED: 'REFUTED'>, 'exact-ldl')
+
+    Entries from 2⁻¹⁰⁰⁰ to 2¹⁰⁰⁰ are past the default spread limit of the exact tier:
+
+    >>> W = np.array([[2.0**-1000, 1.0], [1.0, 2.0**1000 * (1 + 2**-52)]])
+    >>> p = prove_positive_definite(W)
+    >>> p.verdict, "max_spread = 1024 (--max-spread to raise it)" in p.message
+    (<Verdict.INCONCLUSIVE: 'INCONCLUSIVE'>, True)
     """
     A = validate_matrix(M)
     m = check_margin(margin)
     size = check_size(exact_max_size)
+    budget = _check_work_budget(exact_work_budget)
     claim = f"M ≺ −{_fmt_margin(margin)}·I" if m else "M ≺ 0"
-    return _prove(A, m, size, claim, positive=False)
+    return _prove(A, m, size, claim, positive=False, work_budget=budget)
 
 
 def prove_positive_definite(
-    M: np.ndarray, *, margin: float | int | Fraction = 0.0, exact_max_size: int = 150
+    M: np.ndarray, *, margin: float | int | Fraction = 0.0, exact_max_size: int = 150,
+    exact_work_budget: float = WORK_BUDGET,
 ) -> DefinitenessProof:
     """Prove or refute ``M ≻ margin·I`` (strict), rigorously.
 
@@ -320,6 +428,8 @@ def prove_positive_definite(
         ε >= 0.
     exact_max_size : int, keyword-only
         Largest ``n`` for the exact tier.
+    exact_work_budget : float, keyword-only
+        Most work the exact tier may spend (see :func:`prove_negative_definite`).
 
     Returns
     -------
@@ -338,8 +448,9 @@ def prove_positive_definite(
     A = validate_matrix(M)
     m = check_margin(margin)
     size = check_size(exact_max_size)
+    budget = _check_work_budget(exact_work_budget)
     claim = f"M ≻ {_fmt_margin(margin)}·I" if m else "M ≻ 0"
-    return _prove(-A, m, size, claim, positive=True)
+    return _prove(-A, m, size, claim, positive=True, work_budget=budget)
 
 
 def _check_enclosure(M: Any, Delta: Any) -> tuple[np.ndarray, np.ndarray]:
