@@ -319,3 +319,26 @@ def real_table(value: Any, name: str, shape: tuple[int, ...]) -> tuple:
     stability.errors.SpecError: graph.adjacency[0][1]: expected a number, got true
     """
     return nested_floats(real_array(value, name, shape))
+
+
+def grid_steps(span: float, step: float, field: str, what: str = "time steps") -> int:
+    """``ceil(span/step)``, the steps of a time grid, if within ``max_points``; else a LimitError naming ``field``.
+
+    Checked before the grid is built or run: ``t_end = 1e99`` made the attitude design's leader check
+    (a grid of step 1 ms on ``[0, t_end]``) run without end.  ``span`` and ``step`` are finite and
+    ``> 0`` (checked by the caller); a ratio past float64 counts as too many.
+
+    Examples
+    --------
+    >>> grid_steps(20.0, 0.001, "simulation.t_end")
+    20000
+    >>> grid_steps(1e99, 0.001, "simulation.t_end", "steps (t_end/dt)")
+    Traceback (most recent call last):
+    ...
+    stability.errors.LimitError: simulation.t_end: steps (t_end/dt) 1e+102 exceeds the limit of 10000000 (--max-points to raise it)
+    """
+    from stability.limits import check_size
+
+    ratio = span / step
+    check_size(math.ceil(ratio - 1e-9) if ratio <= 2.0**53 else float(f"{ratio:.3g}"), "max_points", field, what)
+    return max(1, math.ceil(ratio - 1e-9))

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from lmi_design.designs._common import check_keys, fixed_grid
+from stability._checks import finite_number, grid_steps
 from stability.errors import GraphError, SpecError
 from stability.limits import check_size
 from stability.wu2025_problem import WU2025_PROBLEM, AttitudeProblem
@@ -57,7 +58,15 @@ class AttitudeSimulation:
     dt: float = 0.001
 
     def __post_init__(self) -> None:
-        t_end, dt = fixed_grid(self.t_end, self.dt)
+        from lmi_design.designs._attitude_conditions import LEADER_GRID_STEP  # imports this module
+
+        # The work grows with t_end: the design checks the leader on a 1 ms grid of [0, t_end] and
+        # simulate takes t_end/dt steps; bound both before fixed_grid (t_end/dt may overflow there).
+        t_end = finite_number(self.t_end, "simulation.t_end", low=0.0)
+        dt = finite_number(self.dt, "simulation.dt", low=0.0)
+        grid_steps(t_end, LEADER_GRID_STEP, "simulation.t_end", "leader-check grid points (t_end / 1 ms)")
+        grid_steps(t_end, dt, "simulation.t_end", "steps (t_end/dt)")
+        t_end, dt = fixed_grid(t_end, dt)
         object.__setattr__(self, "t_end", t_end)
         object.__setattr__(self, "dt", dt)
 

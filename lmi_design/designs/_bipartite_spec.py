@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from lmi_design.designs._common import prefixed
-from stability._checks import finite_number, nested_floats, real_array
+from stability._checks import finite_number, grid_steps, nested_floats, real_array
 from stability.errors import DimensionError, GraphError, SpecError
 from stability.limits import parse_toml
 from stability.kang2025_theorem import BipartiteControlParameters
@@ -178,6 +178,8 @@ class BipartiteSwitchingSpec:
             raise SpecError("simulation.dt", f"expected a step ≤ the horizon t_end = {horizon:g}"
                                              f"{'' if simulation.t_end is not None else ' (three dwell intervals)'}, "
                                              f"got {simulation.dt:g}")
+        if simulation.dt is not None:
+            grid_steps(horizon, simulation.dt, "simulation.t_end", "steps (t_end/dt)")
         return cls(topologies, params, simulation)
 
     def to_dict(self) -> dict:

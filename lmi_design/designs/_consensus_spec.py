@@ -21,7 +21,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from lmi_design.designs._common import check_keys, prefixed
-from stability._checks import finite_number, real_array
+from stability._checks import finite_number, grid_steps, real_array
 from stability.errors import DimensionError, GraphError, SpecError
 from stability.limits import check_size
 from stability.network import Network, agent_label
@@ -188,8 +188,11 @@ class ConsensusSimulation:
             if key in table:
                 values[key] = finite_number(table[key], f"simulation.{key}", low=0.0)
         for key in ("dt", "dt_observer"):
-            if key in values and "t_end" in values and values[key] > values["t_end"]:
-                raise SpecError(f"simulation.{key}", f"expected a step ≤ t_end = {values['t_end']:g}, got {values[key]:g}")
+            if key in values and "t_end" in values:
+                if values[key] > values["t_end"]:
+                    raise SpecError(f"simulation.{key}", f"expected a step ≤ t_end = {values['t_end']:g}, got "
+                                                         f"{values[key]:g}")
+                grid_steps(values["t_end"], values[key], "simulation.t_end", f"steps (t_end/{key})")
         if "dt" in values and "dt_observer" in values:
             ratio = values["dt"] / (2.0 * values["dt_observer"])
             if ratio < 0.5 or abs(ratio - round(ratio)) > 1e-6 * ratio:

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from lmi_design.designs._common import check_keys, fixed_grid
-from stability._checks import finite_number
+from stability._checks import finite_number, grid_steps
 from stability.errors import GraphError, SpecError
 from stability.li2025_problem import LI2025_PROBLEM, LI2025_STRAIGHT_LINE, N_UGV, LiProblem
 
@@ -61,7 +61,10 @@ class FormationSimulation:
     varpi: float = 0.5
 
     def __post_init__(self) -> None:
-        t_end, dt = fixed_grid(self.t_end, self.dt)
+        # simulate takes t_end/dt steps: bounded before fixed_grid (t_end/dt may overflow there)
+        t_end = finite_number(self.t_end, "simulation.t_end", low=0.0)
+        grid_steps(t_end, finite_number(self.dt, "simulation.dt", low=0.0), "simulation.t_end", "steps (t_end/dt)")
+        t_end, dt = fixed_grid(t_end, self.dt)
         object.__setattr__(self, "t_end", t_end)
         object.__setattr__(self, "dt", dt)
         object.__setattr__(self, "varpi", finite_number(self.varpi, "simulation.varpi", low=0.0, high=1.0))

@@ -44,7 +44,7 @@ from lmi_design.containment_synthesis import gain_step_conditions, nominal_gains
 from lmi_design.lkf import BlockStructure, LKFChoice, build_lkf_conditions, lyapunov_matrix, lyapunov_terms
 from lmi_design.registry import Claim, DesignEntry, Rebuilt
 from lmi_design.solve import DEFAULT_SOLVER, SOLVERS, solve_conditions
-from stability._checks import nested_floats, prefixed, real_array
+from stability._checks import grid_steps, nested_floats, prefixed, real_array
 from stability.errors import InfeasibleError, SpecError
 from stability.limits import check_size
 from stability.network import Network
@@ -200,6 +200,7 @@ class SimulationSetup:
             _number(self.dt, "simulation.dt", low=0.0, strict=True)
             if self.dt > self.t_end:
                 raise SpecError("simulation.dt", f"expected a step ≤ t_end = {self.t_end:g}, got {self.dt:g}")
+            grid_steps(self.t_end, self.dt, "simulation.t_end", "steps (t_end/dt)")
         if self.uncertainty not in ("paper", "none"):
             raise SpecError("simulation.uncertainty", f"expected 'paper' or 'none', got {self.uncertainty!r}")
         if self.observer not in ("paper", "nominal"):
