@@ -15,27 +15,31 @@ they have in common live here once:
 How stored and recomputed numbers are compared (the same code computes both, so only a different
 platform's last bit could differ, and that refutes, the safe side):
 
-* ``problem``, ``assumptions``, ``gains`` and ``bounds``: exactly, as JSON, types included
-  (:func:`~lmi_design.designs._common.same_json`): a bound edited by one ulp is refuted;
-* ``estimates`` and the ``checks`` records: 1e-9 relative (:func:`~lmi_design.designs._common.matches`),
-  float recomputations of the same formulas (eigenvalues, powers); strings, booleans and key sets
-  exactly.  Neither section is a guarantee.
+* ``problem`` and ``assumptions``: exactly, as JSON, types included
+  (:func:`~lmi_design.designs._common.same_json`);
+* ``gains`` and ``bounds``: exactly, as JSON text (:func:`same_text`: also ``-0.0`` is not ``0.0``):
+  a bound edited by one ulp is refuted;
+* ``estimates`` and the ``checks`` records: whole, floats to 1e-9 relative (:func:`close`), float
+  recomputations of the same formulas whose last bits another platform's LAPACK, libm or SIMD
+  may change (eigenvalues, powers, sines); no absolute slack, so a recomputed 0.0 accepts only 0.0;
+  strings, booleans, integers and key sets exactly.  Neither section is a guarantee.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Callable
 
 from lmi_design.certificate import Certificate, toolbox_version
-from lmi_design.designs._common import matches, same_json, section_claims
+from lmi_design.designs._common import MATCH_TOLERANCE, section_claims
 from lmi_design.registry import Claim
 from stability.errors import InfeasibleError
 
-__all__ = ["Condition", "Verdicts", "NotCertifiedError", "failure_message", "Sections", "certify", "field_claims",
-           "record_claims", "sections_claims"]
+__all__ = ["Condition", "Verdicts", "NotCertifiedError", "failure_message", "Sections", "certify", "close",
+           "same_text", "field_claims", "record_claims", "sections_claims"]
 
 
 @dataclass(frozen=True)
@@ -140,6 +144,42 @@ def failure_message(conditions: Sequence[Condition], all_hold: str) -> str:
     return "; ".join(parts) or all_hold
 
 
+def same_text(stored: Any, recomputed: Any) -> bool:
+    """The same canonical JSON text (sorted keys): exact floats, ``-0.0`` apart from ``0.0``, ``1`` from ``1.0``.
+
+    Examples
+    --------
+    >>> same_text({"T": 0.0600001}, {"T": 0.0600001}), same_text(-0.0, 0.0), same_text(0.06, 0.060000000000000005)
+    (True, False, False)
+    """
+    return json.dumps(stored, sort_keys=True) == json.dumps(recomputed, sort_keys=True)
+
+
+def close(stored: Any, recomputed: Any) -> bool:
+    """Equal JSON values, floats to 1e-9 relative with no absolute slack and the same sign.
+
+    Types as JSON has them (``1`` is not ``1.0``, ``True`` is not ``1``), key sets equal.  Unlike
+    :func:`~lmi_design.designs._common.matches` a recomputed ``0.0`` accepts only ``0.0`` (not
+    ``-0.0``, ``5e-324`` or anything within 1e-12): a forged record differs from the recomputed
+    one in its JSON text, or it is refuted.
+
+    Examples
+    --------
+    >>> close({"a": [1.0, "x"]}, {"a": [1.0 + 1e-12, "x"]}), close(1e-300, 0.0), close(-0.0, 0.0), close(1, 1.0)
+    (True, False, False, False)
+    """
+    if isinstance(recomputed, Mapping):
+        return isinstance(stored, Mapping) and set(stored) == set(recomputed) and all(
+            close(stored[k], v) for k, v in recomputed.items())
+    if isinstance(recomputed, (list, tuple)):
+        return isinstance(stored, (list, tuple)) and len(stored) == len(recomputed) and all(
+            close(a, b) for a, b in zip(stored, recomputed))
+    if type(recomputed) is float:
+        return (type(stored) is float and math.isclose(stored, recomputed, rel_tol=MATCH_TOLERANCE, abs_tol=0.0)
+                and math.copysign(1.0, stored) == math.copysign(1.0, recomputed))
+    return type(stored) is type(recomputed) and stored == recomputed
+
+
 @dataclass(frozen=True)
 class Sections:
     """Every section of a closed-form certificate but ``decision`` (always empty) and the reports.
@@ -200,7 +240,7 @@ def certify(*, design: str, sections: Sections, note: str) -> Certificate:
 
 
 def field_claims(kind: str, stored: Any, recomputed: Mapping[str, Any], meaning: str, *,
-                 same: Callable[[Any, Any], bool] = same_json, whole: bool = False) -> list[Claim]:
+                 same: Callable[[Any, Any], bool] = same_text, whole: bool = False) -> list[Claim]:
     """One claim per leaf of ``recomputed``, one refuting claim per stored key it does not have.
 
     Nested tables (``gains.ugv``) recurse, unless ``whole``: then each entry (an estimate's
@@ -252,7 +292,7 @@ def record_claims(stored_checks: Sequence[Any], records: Sequence[Mapping[str, A
         name = record["name"]
         entry = stored.get(name)
         claims.append(Claim(f"checks.{name}", (entry or {}).get("verdict"), record["verdict"],
-                            names.count(name) == 1 and matches(entry, record), record["meaning"]))
+                            names.count(name) == 1 and close(entry, record), record["meaning"]))
     known = {r["name"] for r in records}
     claims += [Claim(f"checks.{name}", entry, None, False, "a check entry nothing recomputes")
                for name, entry in stored.items() if name not in known]
@@ -279,6 +319,6 @@ def sections_claims(certificate: Certificate, sections: Sections, conditions: Se
     claims += field_claims("bounds", certificate.bounds, sections.bounds, bounds)
     claims += field_claims("estimates", certificate.estimates, sections.estimates,
                            "an estimate, NOT a guarantee: its value and reason recomputed from problem",
-                           same=matches, whole=True)
+                           same=close, whole=True)
     claims += record_claims(certificate.checks, sections.checks, conditions, hypotheses)
     return claims
