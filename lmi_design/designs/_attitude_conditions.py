@@ -12,7 +12,8 @@ One computation for the design and the verifier, from the spec alone:
   ``trigger_interval_max``.  The rule (36) sets each execution interval to
   ``(g tanh(ϵ) + ḡ)/max{Ϝ, |ϵ̇|} < (g + ḡ)/Ϝ`` (``|tanh| < 1``), a fact of the rule that no
   Lyapunov step enters.  It is the exact rational value of the stored float64 gains rounded up to
-  :data:`DIGITS` significant digits;
+  6 significant digits (:func:`~lmi_design.designs._common.round_up`: the same float on every
+  platform, so verify compares it exactly);
 * :func:`stated_estimates`: the certificate's ``estimates``, numbers that are *not* guarantees,
   each with its reason: Lemma 1's ``t_max`` (its proof fails for this controller), the interval's
   lower bound ``trigger_interval_min`` (``(ḡ − g)/max{Ϝ, sup|ϵ̇*|}`` needs ``sup|ϵ̇*|``, not known
@@ -26,7 +27,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from decimal import ROUND_CEILING, Decimal, localcontext
 from fractions import Fraction
 from typing import Any
 
@@ -34,18 +34,17 @@ import numpy as np
 
 from lmi_design.designs._attitude_spec import AttitudeSelftriggeredSpec
 from lmi_design.designs._closed_form import Condition, Verdicts
+from lmi_design.designs._common import round_up
 from stability.deferred_constraints import iota_limit
 from stability.errors import SpecError
 from stability.wu2025_example import wu2025_sigma_min
 from stability.wu2025_parameters import odd_fraction, wu2025_settling_bound
 from stability.wu2025_problem import AttitudeProblem
 
-__all__ = ["Condition", "DIGITS", "LEADER_GRID_STEP", "UNPROVED_REASONS", "AttitudeAnalysis", "analyse",
+__all__ = ["Condition", "LEADER_GRID_STEP", "UNPROVED_REASONS", "AttitudeAnalysis", "analyse",
            "attitude_conditions", "leader_margin", "lemma1_record", "trigger_record", "stated_bounds",
-           "stated_estimates", "round_up"]
+           "stated_estimates"]
 
-#: Significant digits of the stated ``trigger_interval_max``.
-DIGITS = 6
 #: Largest step of the grid on which Assumption 2 is checked [s].
 LEADER_GRID_STEP = 1e-3
 _CHUNK = 1_000_000  # grid points evaluated at once (memory stays bounded for long horizons)
@@ -61,24 +60,6 @@ UNPROVED_REASONS = (
     "(d) the residual set's P contains unknown constants (the approximation-error bounds and the ideal fuzzy "
     "weights), so t_max bounds the time to reach a set of unknown size",
 )
-
-
-def round_up(value: Fraction, digits: int = DIGITS) -> float:
-    """The smallest float64 ``≥ value`` among numbers of ``digits`` significant digits (then up to an ulp).
-
-    Examples
-    --------
-    >>> round_up((Fraction(0.1) + Fraction(0.5)) / 10)  # the double 0.1 is above 1/10
-    0.0600001
-    >>> round_up(Fraction(3, 50))  # exactly 0.06: the double nearest 0.06 is below it
-    0.060000000000000005
-    """
-    with localcontext() as context:
-        context.prec, context.rounding = 60, ROUND_CEILING  # the quotient is ≥ value
-        decimal = Decimal(value.numerator) / Decimal(value.denominator)
-        quantum = Decimal(1).scaleb(decimal.adjusted() - (digits - 1))
-        out = float(decimal.quantize(quantum, rounding=ROUND_CEILING))
-    return out if Fraction(out) >= value else math.nextafter(out, math.inf)
 
 
 def _odd_ratio(x: float) -> str | None:

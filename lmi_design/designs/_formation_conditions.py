@@ -12,10 +12,10 @@ One computation for the design and the verifier, from the spec alone:
   (:data:`UNPROVED_REASONS`), next to the printed formula's;
 * :func:`uav_record`, :func:`collision_record`: why the UAVs' tracking time and the UGVs' smallest
   distance are not proved;
-* :func:`stated_bounds`: the certificate's ``bounds``, the estimator's times only.  They are
-  float64 evaluations of ``π m/(2√(C D))``, stated rounded up to :data:`DIGITS` significant digits
-  (after a 1e-12 relative margin that covers the evaluation's few-ulp error), so each stated
-  number is above the real bound; ``T_s`` is the largest stated one.  They rest on li2025's
+* :func:`stated_bounds`: the certificate's ``bounds``, the estimator's times only.  Each is
+  ``π m/(2√(C D))`` rounded up to 6 significant digits from exact rationals (:func:`stated_time`),
+  so each stated number is above the real bound and the same on every platform; ``T_s`` is the
+  largest stated one.  They rest on li2025's
   Lemma 1, a fixed-time stability result it cites and the toolbox does not re-derive (said in
   ``assumptions``);
 * :func:`stated_estimates`: the certificate's ``estimates``, numbers that are *not* guarantees,
@@ -30,25 +30,24 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from decimal import ROUND_CEILING, Decimal, localcontext
 from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
 from lmi_design.designs._closed_form import Condition, Verdicts
+from lmi_design.designs._common import round_up
 from lmi_design.designs._formation_spec import FormationUavUgvSpec
 from stability.errors import SpecError
 from stability.li2025_bounds import COORDINATES, estimator_lemma1_constants, estimator_settling, theorem3_numbers
 from stability.li2025_problem import N_UAV, N_UGV, LiProblem
 
-__all__ = ["Condition", "DIGITS", "UNPROVED_REASONS", "UAV_REASON", "COLLISION_REASON", "FormationAnalysis",
+__all__ = ["Condition", "UNPROVED_REASONS", "UAV_REASON", "COLLISION_REASON", "FormationAnalysis",
            "analyse", "formation_conditions", "estimator_record", "theorem3_record", "uav_record", "collision_record",
-           "stated_bounds", "stated_estimates", "round_up"]
+           "stated_bounds", "stated_estimates", "stated_time"]
 
-#: Significant digits of the stated estimator times.
-DIGITS = 6
-_MARGIN = Fraction(1, 10**12)  # relative: above the few-ulp error of the float64 closed form
+#: π rounded up at 60 significant digits (π = 3.14159…0974944592…): an exact rational above π.
+_PI_UP = Fraction("3.14159265358979323846264338327950288419716939937510582097495")
 #: Why Theorem 3's time is not a proved bound for li2025's UGVs (docs/certificate.md).
 UNPROVED_REASONS = (
     "(a) ζ of (63) contains K1 μ_g τ_i ϕ̂_i², a state (the attack estimate), not a constant: (63) is not Lemma 3's "
@@ -74,21 +73,20 @@ COLLISION_REASON = ("the RPF (35) enters the manifold (38) through g_i = g0 + Σ
                     "solutions (s_i and the inputs bounded), which needs Theorem 3's bounded V3, not proved")
 
 
-def round_up(value: float, digits: int = DIGITS) -> float:
-    """A float64 ``≥ value·(1 + 1e-12)`` with ``digits`` significant digits (then up to an ulp).
+def stated_time(C: float, D: float, m: float) -> float:
+    """``π m/(2√(C D))`` rounded up to 6 significant digits from exact rationals: ``√(π₊² m²/(4 C D))``.
+
+    ``π₊`` is π rounded up at 60 digits and ``C``, ``D``, ``m`` the stored doubles, exactly; the
+    root and the rounding are :func:`~lmi_design.designs._common.round_up`'s.  So the stated
+    number is above the real bound and the same float on every platform (no float operation
+    decides it), and verify compares it exactly.
 
     Examples
     --------
-    >>> round_up(math.pi), round_up(2.0)
-    (3.1416, 2.00001)
+    >>> stated_time(2.0, 0.5, 2.0), stated_time(3.0, 0.5, 2.0)  # π, π/√1.5
+    (3.1416, 2.5651)
     """
-    target = Fraction(value) * (1 + _MARGIN)
-    with localcontext() as context:
-        context.prec, context.rounding = 60, ROUND_CEILING  # the quotient is ≥ target
-        decimal = Decimal(target.numerator) / Decimal(target.denominator)
-        quantum = Decimal(1).scaleb(decimal.adjusted() - (digits - 1))
-        out = float(decimal.quantize(quantum, rounding=ROUND_CEILING))
-    return out if Fraction(out) >= target else math.nextafter(out, math.inf)
+    return round_up(_PI_UP ** 2 * Fraction(m) ** 2 / (4 * Fraction(C) * Fraction(D)), root=True)
 
 
 def _closest_pair(points: np.ndarray) -> tuple[float, list[int]]:
@@ -197,7 +195,7 @@ def estimator_record(problem: LiProblem) -> dict:
     for name, C, D in zip(COORDINATES, uav.C, uav.D):
         r = settling[name]
         a, b, c = estimator_lemma1_constants(C, D, uav.m)
-        coordinates[name] = {"C": C, "D": D, "a": a, "b": b, "c": c, "T": r.bound, "T_stated": round_up(r.bound),
+        coordinates[name] = {"C": C, "D": D, "a": a, "b": b, "c": c, "T": r.bound, "T_stated": stated_time(C, D, uav.m),
                              "inequality": r.inequality}
     return {"proved": True, "m": uav.m, "coordinates": coordinates,
             "T_s": max(c["T"] for c in coordinates.values()),

@@ -128,9 +128,9 @@ def certificate_assumptions(analysis: FormationAnalysis) -> list:
                       "and its bound pi m/(2 sqrt(C D)), the UAV law's signs from V2, the UGV offsets' and Table "
                       "1's lost minus signs, h (41), the adaptive laws' signs"},
         {"name": "float64 closed forms",
-         "statement": "no matrix conditions and no solver: the conditions, alpha, beta and the times are float64 "
-                      "evaluations; the stated estimator times are rounded up to 6 significant digits after a "
-                      "1e-12 relative margin"},
+         "statement": "no matrix conditions and no solver: the conditions, alpha, beta and the unproved times "
+                      "are float64 evaluations; the stated estimator times are pi m/(2 sqrt(C D)) of the stored "
+                      "doubles in exact rational arithmetic (pi rounded up), rounded up to 6 significant digits"},
     ]
 
 
