@@ -22,7 +22,7 @@ from typing import Any
 from lmi_design.campaign.points import CampaignPoint
 from stability.errors import GraphError, MatrixValidationError, SolverError, SpecError
 
-__all__ = ["PointResult", "run_point", "run_points", "flatten", "STATUSES"]
+__all__ = ["PointResult", "run_point", "run_points", "flatten", "flatten_certificate", "STATUSES"]
 
 #: Every status a row may have (``lost``: the worker died more often than Dask retries).
 STATUSES = ("ok", "infeasible", "invalid", "not_verified", "diverged", "failed", "lost")
@@ -60,6 +60,25 @@ def flatten(table: Any, prefix: str, *, max_list: int = 64) -> dict[str, Any]:
     return out
 
 
+def flatten_certificate(certificate: Any) -> dict[str, Any]:
+    """A certificate's values a campaign can name: ``bounds.*``, ``gains.*`` and ``estimates.*``.
+
+    An estimate (format 2.0: a number that is not a guarantee, ``{"value": ..., "reason": ...}``) is
+    named by its name alone and gives its value; its reason is the design's, the same at every point.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> flatten_certificate(SimpleNamespace(bounds={"T": 2.0}, gains={"K": [[1.0]]},
+    ...                                     estimates={"T_ob": {"value": 3.0, "reason": "not invariant"}}))
+    {'bounds.T': 2.0, 'gains.K[0][0]': 1.0, 'estimates.T_ob': 3.0}
+    """
+    estimates = {name: entry.get("value") if isinstance(entry, Mapping) else entry
+                 for name, entry in (getattr(certificate, "estimates", None) or {}).items()}
+    return {**flatten(certificate.bounds, "bounds"), **flatten(certificate.gains, "gains"),
+            **flatten(estimates, "estimates")}
+
+
 @dataclass(frozen=True)
 class PointResult:
     """What one point gave.
@@ -73,7 +92,7 @@ class PointResult:
     reason : str
         Empty for ``ok``; otherwise why (the design's message, the exception's text).
     values : dict
-        Flattened ``bounds.*``, ``gains.*`` and ``metrics.*`` (scalar leaves only).
+        Flattened ``bounds.*``, ``gains.*``, ``estimates.*`` and ``metrics.*`` (scalar leaves only).
     certificate : Certificate or None
         The certificate (the driver writes it to the certificates folder).
     timings : dict
@@ -183,8 +202,7 @@ class _Point:
                 return
             certificate = outcome.certificate
         self.timings["design_s"] = time.perf_counter() - started
-        self.kept = {"values": {**flatten(certificate.bounds, "bounds"), **flatten(certificate.gains, "gains")},
-                     "certificate": certificate}
+        self.kept = {"values": flatten_certificate(certificate), "certificate": certificate}
         if point.run in ("design", "both") or base_certificate is not None:
             mark = time.perf_counter()
             # Verification is a function of the certificate alone: points of one task whose
