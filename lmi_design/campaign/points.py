@@ -1,7 +1,9 @@
 """A campaign's points: the base config with one grid value per axis and one random draw, and its digest.
 
 Point ``n`` is grid point ``n // draws`` (the axes in file order, the last one fastest) with draw
-``n % draws``. Draw ``d`` uses ``numpy.random.default_rng(seed)`` with
+``n % draws``; each point is computed from its index alone (:func:`point_position`), so a campaign
+of 10⁹ points costs nothing until its points are asked for, and ``--limit 10`` makes 10. Draw ``d``
+uses ``numpy.random.default_rng(seed)`` with
 ``seed = SeedSequence([campaign seed, d]).generate_state(1)[0]``, the same at every grid point
 (common random numbers: the grid's effect is not blurred by different draws), and stored in the
 point's row so that one point can be reproduced on its own. The digest of a point is the SHA-256
@@ -13,7 +15,6 @@ from __future__ import annotations
 
 import copy
 import hashlib
-import itertools
 import json
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
@@ -23,7 +24,7 @@ import numpy as np
 
 from stability.errors import SpecError
 
-__all__ = ["CampaignPoint", "expand_points", "apply_override", "check_keys", "canonical_json"]
+__all__ = ["CampaignPoint", "expand_points", "point_position", "apply_override", "check_keys", "canonical_json"]
 
 
 def canonical_json(value: Any) -> str:
@@ -166,8 +167,56 @@ def draw_seed(campaign_seed: int, draw: int) -> int:
     return int(np.random.SeedSequence([campaign_seed, draw]).generate_state(1)[0])
 
 
+def point_position(spec: Any, index: int) -> tuple[tuple[int, ...], int]:
+    """Where point ``index`` lies: the index into each grid axis's values, and its draw.
+
+    Mixed-radix arithmetic on the index (the last axis fastest, the draw fastest of all), so any
+    point is found at once, in a grid of any size.
+
+    Examples
+    --------
+    >>> from lmi_design.campaign.spec import CampaignSpec
+    >>> spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability"},
+    ...                                "grid": [{"key": "system.h", "values": [1.0, 2.0]},
+    ...                                         {"key": "lkf.order", "values": [1, 2, 3]}]})
+    >>> [point_position(spec, n)[0] for n in (0, 1, 3, 5)]
+    [(0, 0), (0, 1), (1, 0), (1, 2)]
+    """
+    grid_index, draw = divmod(index, max(spec.draws, 1))
+    positions = []
+    for axis in reversed(spec.grid):
+        grid_index, k = divmod(grid_index, axis.size)
+        positions.append(k)
+    return tuple(reversed(positions)), draw
+
+
+def _point(spec: Any, index: int, simulate_json: str) -> CampaignPoint:
+    positions, draw = point_position(spec, index)
+    values = [axis.values[k] for axis, k in zip(spec.grid, positions)]
+    config = copy.deepcopy(spec.base)
+    for axis, value in zip(spec.grid, values):
+        apply_override(config, axis.key, value, axis.mode)
+    drawn, seed = [], None
+    if spec.draws:
+        seed = draw_seed(spec.seed, draw)
+        rng = np.random.default_rng(seed)
+        for vary in spec.vary:
+            table, leaf = _lookup(config, vary.key)
+            value = _draw(rng, vary, table[leaf])
+            apply_override(config, vary.key, value, vary.mode)
+            drawn.append((vary.key, value))
+    return CampaignPoint(index=index, design=spec.design, run=spec.run, solver=spec.solver,
+                         config_json=canonical_json(config),
+                         inputs=tuple((axis.key, value) for axis, value in zip(spec.grid, values)),
+                         draws=tuple(drawn), seed=seed, simulate_json=simulate_json,
+                         design_once=spec.design_once)
+
+
 def expand_points(spec: Any, *, start: int = 0) -> Iterator[CampaignPoint]:
-    """The campaign's points in order, from index ``start`` (lazily: a million points cost no memory).
+    """The campaign's points in order, from index ``start``, each made only when asked for.
+
+    Nothing is enumerated ahead: the first point of a campaign of 10⁹ comes as fast as that of a
+    campaign of one, and a ``start`` deep in the campaign is reached at once (:func:`point_position`).
 
     Raises
     ------
@@ -181,29 +230,9 @@ def expand_points(spec: Any, *, start: int = 0) -> Iterator[CampaignPoint]:
     ...                                "grid": [{"key": "system.h", "values": [1.0, 2.0]}]})
     >>> [(p.index, p.inputs) for p in expand_points(spec)]
     [(0, (('system.h', 1.0),)), (1, (('system.h', 2.0),))]
+    >>> [p.index for p in expand_points(spec, start=1)]
+    [1]
     """
-    draws = max(spec.draws, 1)
     simulate_json = canonical_json(dict(spec.simulate))
-    combos = itertools.product(*(axis.values for axis in spec.grid))
-    for grid_index, values in enumerate(combos):
-        for draw in range(draws):
-            index = grid_index * draws + draw
-            if index < start:
-                continue
-            config = copy.deepcopy(spec.base)
-            for axis, value in zip(spec.grid, values):
-                apply_override(config, axis.key, value, axis.mode)
-            drawn, seed = [], None
-            if spec.draws:
-                seed = draw_seed(spec.seed, draw)
-                rng = np.random.default_rng(seed)
-                for vary in spec.vary:
-                    table, leaf = _lookup(config, vary.key)
-                    value = _draw(rng, vary, table[leaf])
-                    apply_override(config, vary.key, value, vary.mode)
-                    drawn.append((vary.key, value))
-            yield CampaignPoint(index=index, design=spec.design, run=spec.run, solver=spec.solver,
-                                config_json=canonical_json(config),
-                                inputs=tuple((axis.key, value) for axis, value in zip(spec.grid, values)),
-                                draws=tuple(drawn), seed=seed, simulate_json=simulate_json,
-                                design_once=spec.design_once)
+    for index in range(max(start, 0), spec.n_points):
+        yield _point(spec, index, simulate_json)

@@ -1,10 +1,10 @@
-"""Progress of a campaign: points done / failed / remaining, the rate and an ETA, as one line.
+"""Progress of a campaign: points done / infeasible / failed / remaining, the rate and an ETA, as one line.
 
 Examples
 --------
->>> state = Progress(total=100, skipped=10, done=30, failed=2, elapsed=12.0)
+>>> state = Progress(total=100, skipped=10, done=30, failed=2, elapsed=12.0, infeasible=3)
 >>> state.line()
-'[############------------------] 40/100  ok 28  failed 2  remaining 60  2.50 pts/s  ETA 24 s'
+'[############------------------] 40/100  ok 25  infeasible 3  failed 2  remaining 60  2.50 pts/s  ETA 24 s'
 """
 
 from __future__ import annotations
@@ -18,15 +18,17 @@ __all__ = ["Progress", "ProgressBar"]
 
 @dataclass(frozen=True)
 class Progress:
-    """A snapshot: ``done`` counts this run's finished points, ``failed`` those among them whose
-    status is not ``ok`` (infeasible, invalid, diverged, failed, lost), ``skipped`` the points a
-    resume found already in the table."""
+    """A snapshot: ``done`` counts this run's finished points, ``infeasible`` those among them whose
+    design the conditions refused (an answer, not a failure), ``failed`` those whose status is
+    neither ``ok`` nor ``infeasible`` (invalid, not_verified, diverged, failed, lost), ``skipped``
+    the points a resume found already in the table."""
 
     total: int
     skipped: int
     done: int
     failed: int
     elapsed: float
+    infeasible: int = 0
 
     @property
     def remaining(self) -> int:
@@ -48,7 +50,8 @@ class Progress:
         finished = self.skipped + self.done
         filled = int(width * finished / self.total) if self.total else width
         eta = "?" if self.eta is None else f"{self.eta:.0f} s"
-        return (f"[{'#' * filled}{'-' * (width - filled)}] {finished}/{self.total}  ok {self.done - self.failed}  "
+        return (f"[{'#' * filled}{'-' * (width - filled)}] {finished}/{self.total}  "
+                f"ok {self.done - self.failed - self.infeasible}  infeasible {self.infeasible}  "
                 f"failed {self.failed}  remaining {self.remaining}  {self.rate:.2f} pts/s  ETA {eta}")
 
 

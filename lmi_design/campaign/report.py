@@ -19,6 +19,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from lmi_design.campaign.points import point_position
 from lmi_design.campaign.spec import CampaignSpec
 from lmi_design.campaign.store import cell_text
 from stability.files import atomic_write
@@ -102,7 +103,7 @@ def _frontier(spec: CampaignSpec, rows: Sequence[Mapping[str, str]]) -> list[str
     largest certified delay per uncertainty scale)."""
     first, second = spec.grid
     lines = [f"  frontier: largest {second.key} with status ok, per {first.key}"]
-    for value in first.values:
+    for value in _tried(spec, rows, 0):
         here = [row for row in rows if _key(row.get(first.key)) == _key(cell_text(value))]
         good = [numeric(row.get(second.key)) for row in here if row["status"] == "ok"]
         good = [g for g in good if g is not None]
@@ -110,6 +111,25 @@ def _frontier(spec: CampaignSpec, rows: Sequence[Mapping[str, str]]) -> list[str
         shown = f"{max(good):g}" if good else "none"
         lines.append(f"    {first.key} = {cell_text(value)}: {shown} ({len(good)} of {tried} points ok)")
     return lines
+
+
+def _tried(spec: CampaignSpec, rows: Sequence[Mapping[str, str]], k: int) -> list[Any]:
+    """The values of grid axis ``k`` that some row was run at, in the axis's order.
+
+    Not every value of the axis: a run of 10 points (``--limit``) of a 3000 × 3000 grid is summed up
+    and drawn over the values it tried, not over 9 million cells. Each row's point index says where
+    it lies (:func:`~lmi_design.campaign.points.point_position`).
+    """
+    positions = set()
+    for row in rows:
+        try:
+            index = int(row.get("point") or "")
+        except ValueError:
+            continue
+        if 0 <= index < spec.n_points:
+            positions.add(point_position(spec, index)[0][k])
+    axis = spec.grid[k]
+    return [axis.values[i] for i in sorted(positions)]
 
 
 def _reasons(rows: Sequence[Mapping[str, str]], top: int = 3) -> list[tuple[str, int]]:
@@ -185,9 +205,10 @@ def _curve(key: str, name: str, rows: Sequence[Mapping[str, str]], folder: Path,
 
 def _heatmap(spec: CampaignSpec, name: str, rows: Sequence[Mapping[str, str]], folder: Path) -> list[Path]:
     first, second = spec.grid
-    grid = np.full((len(first.values), len(second.values)), np.nan)
-    index_a = {_key(cell_text(v)): i for i, v in enumerate(first.values)}
-    index_b = {_key(cell_text(v)): j for j, v in enumerate(second.values)}
+    values_a, values_b = _tried(spec, rows, 0), _tried(spec, rows, 1)
+    grid = np.full((len(values_a), len(values_b)), np.nan)
+    index_a = {_key(cell_text(v)): i for i, v in enumerate(values_a)}
+    index_b = {_key(cell_text(v)): j for j, v in enumerate(values_b)}
     cells: dict[tuple[int, int], list[float]] = {}
     for row in rows:
         a, b = _key(row.get(first.key)), _key(row.get(second.key))
@@ -202,9 +223,9 @@ def _heatmap(spec: CampaignSpec, name: str, rows: Sequence[Mapping[str, str]], f
     ax = figure.subplots()
     ax.set_facecolor("0.85")  # points without a value (infeasible, failed) stay grey
     image = ax.imshow(np.ma.masked_invalid(grid), origin="lower", aspect="auto", cmap="viridis")
-    ax.set_yticks(range(len(first.values)), [f"{v:g}" if isinstance(v, (int, float)) else str(v) for v in first.values])
-    ax.set_xticks(range(len(second.values)), [f"{v:g}" if isinstance(v, (int, float)) else str(v)
-                                              for v in second.values], rotation=45)
+    ax.set_yticks(range(len(values_a)), [f"{v:g}" if isinstance(v, (int, float)) else str(v) for v in values_a])
+    ax.set_xticks(range(len(values_b)), [f"{v:g}" if isinstance(v, (int, float)) else str(v)
+                                         for v in values_b], rotation=45)
     ax.set(ylabel=_label(first), xlabel=_label(second), title=f"{name} (grey: no certified value)")
     figure.colorbar(image, ax=ax, label=name)
     return [_save(figure, folder / f"heatmap_{_slug(name)}.png")]
@@ -216,7 +237,7 @@ def _family(spec: CampaignSpec, name: str, rows: Sequence[Mapping[str, str]], fo
     figure = _figure((6.8, 4.4))
     ax = figure.subplots()
     drawn: list[float] = []
-    for value in first.values:
+    for value in _tried(spec, rows, 0):
         by_x: dict[float, list[float]] = {}
         for row in rows:
             x, y = numeric(row.get(second.key)), _value(row, name)

@@ -30,7 +30,7 @@ from typing import Any
 
 from lmi_design.campaign.points import CampaignPoint, canonical_json, expand_points
 from lmi_design.campaign.progress import Progress
-from lmi_design.campaign.spec import CampaignSpec, integer_at_least, load_campaign
+from lmi_design.campaign.spec import CampaignSpec, GridRange, integer_at_least, load_campaign
 from lmi_design.campaign.store import ResultStore, columns_for
 from lmi_design.campaign.task import PointResult, run_points
 from lmi_design.certificate import write_certificate
@@ -85,13 +85,37 @@ class CampaignRun:
         return sum(c["violated"] for c in self.checks.values())
 
 
+#: A ``range`` axis of at most this many values (the longest ``values`` list the default limits
+#: admit) is digested as the list of its values, as when ranges were expanded: the digest of every
+#: such campaign is unchanged, and its folders resume. A longer one is digested by
+#: ``{"range": [start, stop, num]}``, the same campaign in three numbers: listing 10⁹ values to hash
+#: them would take minutes.
+LISTED_RANGE = 100_000
+
+
+def _digested_values(values: Any) -> Any:
+    if isinstance(values, GridRange) and len(values) > LISTED_RANGE:
+        return {"range": [values.start, values.stop, values.num]}
+    return list(values)
+
+
 def campaign_digest(spec: CampaignSpec) -> str:
     """``sha256:`` of the whole campaign (its folder is refused to another campaign on resume).
 
-    ``batch`` is left out: how the points are cut into tasks does not change what they are.
+    ``batch`` is left out: how the points are cut into tasks does not change what they are. A long
+    ``range`` axis is digested by its three numbers (:data:`LISTED_RANGE`).
+
+    Examples
+    --------
+    >>> table = {"campaign": {"design": "delay-stability"}, "grid": [{"key": "system.h", "range": [1.0, 2.0, 3]}]}
+    >>> listed = {"campaign": {"design": "delay-stability"}, "grid": [{"key": "system.h", "values": [1.0, 1.5, 2.0]}]}
+    >>> campaign_digest(CampaignSpec.from_dict(table)) == campaign_digest(CampaignSpec.from_dict(listed))
+    True
     """
     table = dataclasses.asdict(spec)
     del table["batch"]
+    for entry, axis in zip(table["grid"], spec.grid):
+        entry["values"] = _digested_values(axis.values)
     return "sha256:" + hashlib.sha256(canonical_json(table).encode()).hexdigest()
 
 
@@ -262,7 +286,7 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
     if base is not None:
         write_certificate(base, store.folder / "base_certificate.json")
     started = time.perf_counter()
-    skipped = ran = failed = 0
+    skipped = ran = failed = infeasible = 0
 
     def next_point() -> CampaignPoint | None:
         nonlocal skipped
@@ -327,10 +351,12 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
                         write_certificate(result.certificate, store.folder / path)
                     store.append(_row(spec, point, result, path))
                     ran += 1
-                    failed += result.status != "ok"
+                    # a design the conditions refuse is an answer of the campaign, not a failure of it
+                    infeasible += result.status == "infeasible"
+                    failed += result.status not in ("ok", "infeasible")
                 if progress is not None:
                     progress(Progress(total=total, skipped=skipped, done=ran, failed=failed,
-                                      elapsed=time.perf_counter() - started))
+                                      elapsed=time.perf_counter() - started, infeasible=infeasible))
                 if chunk := next_chunk():
                     submit(chunk)
     finally:

@@ -8,7 +8,9 @@ A campaign file is TOML::
     example = "zhou2025"                # its embedded example as the base; or base = "my.toml"
     run = "design"                      # "design" (+ verify) | "simulate" | "both" (design, verify, simulate)
     seed = 2026                         # the random draws' seed
-    outputs = ["bounds.decay"]          # dotted names given their own column (optional)
+    outputs = ["bounds.decay_rate"]     # dotted names given their own column (optional): bounds.*,
+                                        # gains.*, estimates.* (names the design's schema lists) or
+                                        # metrics.* (campaign.outputs.check_name)
     design_once = false                 # true: design the base once; each point re-verifies those
                                         # gains on its own config, then simulates (Monte Carlo)
     batch = 1                           # points per task; a scenario with simulate_certificates
@@ -16,7 +18,7 @@ A campaign file is TOML::
 
     [[grid]]                            # the grid: the product of the axes, the last one fastest
     key = "delays.tau2"
-    values = [0.1, 0.2, 0.3]            # or range = [start, stop, num] (numpy.linspace)
+    values = [0.1, 0.2, 0.3]            # or range = [start, stop, num] (numpy.linspace, never expanded)
     mode = "set"                        # "set" | "scale" (times the base value) | "add"
 
     [random]                            # random draws at every grid point (optional)
@@ -39,14 +41,17 @@ A campaign file is TOML::
     t_end = 10.0
 
 Keys are dotted paths into the design's config table; a grid or random key must exist in the base
-config (a typo is an error, not a silent new key).
+config (a typo is an error, not a silent new key). The file is read within the limits of
+:mod:`stability.limits`, and the number of points (grid × draws) is computed, never enumerated, and
+bounded by ``max_points`` (``--max-points``).
 """
 
 from __future__ import annotations
 
 import math
+import sys
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -54,9 +59,10 @@ from typing import Any
 from lmi_design.registry import design_names, example_text, get_design
 from stability._checks import finite_number
 from stability.errors import SpecError
+from stability.limits import check_size, check_tree, current, parse_toml, read_text
 
-__all__ = ["GridAxis", "RandomVary", "BoundCheck", "CampaignSpec", "load_campaign", "RUN_MODES", "MODES",
-           "DISTRIBUTIONS", "RELATIONS", "integer_at_least"]
+__all__ = ["GridAxis", "GridRange", "RandomVary", "BoundCheck", "CampaignSpec", "load_campaign", "RUN_MODES",
+           "MODES", "DISTRIBUTIONS", "RELATIONS", "integer_at_least"]
 
 RUN_MODES = ("design", "simulate", "both")
 MODES = ("set", "scale", "add")
@@ -97,28 +103,92 @@ def _unknown(table: Mapping[str, Any], allowed: set[str], where: str) -> None:
         raise SpecError(f"{where}.{extra[0]}", f"unknown key; expected one of {', '.join(sorted(allowed))}")
 
 
+@dataclass(frozen=True)
+class GridRange(Sequence):
+    """The values of ``range = [start, stop, num]``, computed on demand: ``num`` evenly spaced floats.
+
+    Value ``k`` is ``start + k·step`` (``step = (stop − start)/(num − 1)``) rounded to 12
+    significant digits, so that 0.1 + 1·0.1 reads 0.2. Nothing is stored but the three numbers: a
+    range of 10⁹ values costs as little as one of 3, and a campaign that runs 10 of its points
+    computes 10 values (``--limit``).
+
+    Examples
+    --------
+    >>> values = GridRange(0.1, 0.3, 3)
+    >>> len(values), values[1], tuple(values), values[-1]
+    (3, 0.2, (0.1, 0.2, 0.3), 0.3)
+    >>> GridRange(6.0, 16.0, 10**9)[10**9 - 1]
+    16.0
+    """
+
+    start: float
+    stop: float
+    num: int
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "start", finite_number(self.start, "range[0]"))
+        object.__setattr__(self, "stop", finite_number(self.stop, "range[1]"))
+        # len() of a Sequence must fit in a C ssize_t; campaigns are bounded far below by max_points
+        if isinstance(self.num, bool) or not isinstance(self.num, int) or not 1 <= self.num <= sys.maxsize:
+            raise SpecError("range[2]", f"expected an integer num in [1, {sys.maxsize}], got {self.num!r}")
+
+    def __len__(self) -> int:
+        return self.num
+
+    def __getitem__(self, k: Any) -> Any:
+        if isinstance(k, slice):
+            return tuple(self[i] for i in range(*k.indices(self.num)))
+        if k < 0:
+            k += self.num
+        if not 0 <= k < self.num:
+            raise IndexError(f"range value {k} of {self.num}")
+        step = (self.stop - self.start) / (self.num - 1) if self.num > 1 else 0.0
+        # the same arithmetic as the tuple this used to be: the points' configs, hence their
+        # digests, are unchanged
+        return float(f"{self.start + k * step:.12g}")
+
+    def __iter__(self) -> Iterator[float]:
+        return (self[k] for k in range(self.num))
+
+
 @dataclass(frozen=True, kw_only=True)
 class GridAxis:
     """One grid axis: ``key`` takes each of ``values`` (``mode`` says how it meets the base value).
 
+    ``values`` is a tuple (``values = [...]``) or a :class:`GridRange` (``range = [start, stop, num]``),
+    which is never expanded: the campaign's points are computed one by one from their index.
+
     Examples
     --------
-    >>> GridAxis.from_dict({"key": "delays.tau2", "range": [0.1, 0.3, 3]}, 0).values
-    (0.1, 0.2, 0.3)
+    >>> axis = GridAxis.from_dict({"key": "delays.tau2", "range": [0.1, 0.3, 3]}, 0)
+    >>> tuple(axis.values), axis.size
+    ((0.1, 0.2, 0.3), 3)
     """
 
     key: str
-    values: tuple
+    values: tuple | GridRange
     mode: str = "set"
 
     def __post_init__(self) -> None:
         _text(self.key, "grid.key")
         _text(self.mode, f"grid[{self.key}].mode", MODES)
+        if isinstance(self.values, GridRange):
+            return  # finite by construction (start and stop are)
         if not isinstance(self.values, tuple) or not self.values:
             raise SpecError(f"grid[{self.key}].values", f"expected a non-empty list, got {self.values!r}")
         if self.mode != "set":
             for value in self.values:
                 finite_number(value, f"grid[{self.key}].values")
+
+    @property
+    def size(self) -> int:
+        """Number of values."""
+        return len(self.values)
+
+    @property
+    def source(self) -> str:
+        """The file's key the values came from: ``range`` or ``values`` (to name it in errors)."""
+        return "range" if isinstance(self.values, GridRange) else "values"
 
     @classmethod
     def from_dict(cls, table: Any, index: int) -> GridAxis:
@@ -137,9 +207,9 @@ class GridAxis:
             num = spread[2]
             if isinstance(num, bool) or not isinstance(num, int) or num < 1:
                 raise SpecError(f"{where}.range[2]", f"expected an integer num >= 1, got {num!r}")
-            step = (stop - start) / (num - 1) if num > 1 else 0.0
-            # round away the binary noise of start + k·step so that 0.1 + 1·0.1 prints as 0.2
-            values = tuple(float(f"{start + k * step:.12g}") for k in range(num))
+            # before anything is sized by num: an axis alone already has num points
+            check_size(num, "max_points", f"{where}.range", "points")
+            values: tuple | GridRange = GridRange(start, stop, num)
         else:
             if not isinstance(table["values"], list):
                 raise SpecError(f"{where}.values", f"expected a list, got {table['values']!r}")
@@ -328,18 +398,33 @@ class CampaignSpec:
         if self.run == "design" and (self.simulate or any(_side(c.measured) == "metrics" for c in self.checks)):
             raise SpecError("campaign.run", "expected 'simulate' or 'both' with [simulate] options or checks "
                                             "on metrics.*, got 'design'")
-        for name in (*self.outputs, *(c.measured for c in self.checks),
-                     *(c.bound for c in self.checks if isinstance(c.bound, str)),
-                     *(c.horizon for c in self.checks if c.horizon is not None)):
-            if _side(name) not in ("bounds", "metrics", "gains"):
-                raise SpecError(f"output {name!r}", "expected a name starting bounds., metrics. or gains.")
+        self._check_size()
+        from lmi_design.campaign.outputs import check_name  # what a design can produce lives there
+
+        for k, name in enumerate(self.outputs):
+            check_name(name, f"campaign.outputs[{k}]", self.design, self.run)
+        for check in self.checks:
+            for role in ("measured", "bound", "horizon"):
+                name = getattr(check, role)
+                if isinstance(name, str):
+                    check_name(name, f"check[{check.name}].{role}", self.design, self.run)
         from lmi_design.campaign.points import check_keys  # the override rules live with the points
         check_keys(self)
+
+    def _check_size(self) -> None:
+        """Refuse, by arithmetic alone, a campaign of more points than ``max_points``."""
+        for k, axis in enumerate(self.grid):
+            check_size(axis.size, "max_points", f"grid[{k}].{axis.source}", "points")
+        check_size(self.draws, "max_points", "random.draws", "points")
+        if self.n_points > current().max_points:
+            sizes = " × ".join(str(axis.size) for axis in self.grid) or "1"
+            draws = f", {self.draws} draws" if self.draws else ""
+            check_size(self.n_points, "max_points", f"campaign (grid {sizes}{draws})", "points")
 
     @property
     def n_grid(self) -> int:
         """Number of grid points (1 without a grid)."""
-        return math.prod(len(axis.values) for axis in self.grid)
+        return math.prod(axis.size for axis in self.grid)
 
     @property
     def n_points(self) -> int:
@@ -351,6 +436,9 @@ class CampaignSpec:
         """From a parsed campaign file; ``folder`` resolves a relative ``base`` path."""
         if not isinstance(table, Mapping):
             raise SpecError("campaign file", f"expected a table, got {type(table).__name__}")
+        # a table built in Python has not been through parse_toml: nan in a grid, a huge integer or a
+        # deep nesting is refused here, naming the entry, and not as a traceback of a later json.dumps
+        check_tree(table)
         _unknown(table, _SECTIONS, "(top level)")
         head = table.get("campaign")
         if not isinstance(head, Mapping):
@@ -397,6 +485,34 @@ def _side(name: Any) -> str:
     return name.split(".", 1)[0] if isinstance(name, str) else "number"
 
 
+def _parse(text: str, what: str) -> dict:
+    """:func:`~stability.limits.parse_toml`, naming the entry of a non-finite number.
+
+    ``parse_toml`` refuses ``nan``, ``inf`` and an overflowing ``1e400`` as the parser reads them,
+    before anything knows where they are (``number: nan overflows float64``). Then the text, known
+    to be valid TOML, is read again with plain floats and :func:`~stability.limits.check_tree` finds
+    the entry: ``grid[0].values[0]: expected a finite number, got nan``.
+    """
+    try:
+        return parse_toml(text, what=what)
+    except SpecError as exc:
+        if exc.field != f"{what}: number":
+            raise
+        try:
+            document = tomllib.loads(text)
+        except (RecursionError, ValueError):  # TOMLDecodeError is a ValueError
+            raise exc from None
+        literal = exc.message.split()[0] if exc.message else ""
+        try:
+            check_tree(document)
+        except SpecError as located:
+            message = located.message
+            if literal.lstrip("+-") not in ("nan", "inf"):
+                message = f"expected a finite number, got {literal} (it overflows float64)"
+            raise type(located)(f"{what}: {located.field}", message) from None
+        raise
+
+
 def _base_config(design: str, head: Mapping[str, Any], folder: Path | None) -> dict:
     if "example" in head and "base" in head:
         raise SpecError("campaign.base", "expected one of base = \"file.toml\" or example = \"name\", got both")
@@ -404,33 +520,37 @@ def _base_config(design: str, head: Mapping[str, Any], folder: Path | None) -> d
         path = Path(_text(head["base"], "campaign.base"))
         if not path.is_absolute() and folder is not None:
             path = folder / path
-        try:
-            return tomllib.loads(path.read_text(encoding="utf-8"))
-        except OSError as exc:
-            raise SpecError("campaign.base", f"cannot read {str(path)!r} ({exc.strerror})") from exc
-        except tomllib.TOMLDecodeError as exc:
-            raise SpecError("campaign.base", f"{str(path)!r} is not valid TOML ({exc})") from exc
+        return _parse(read_text(path, what="campaign.base"), f"campaign.base {str(path)!r}")
     example = head.get("example")
     if example is not None:
         _text(example, "campaign.example", tuple(get_design(design).examples) or None)
-    return tomllib.loads(example_text(design, example))
+    return parse_toml(example_text(design, example), what=f"{design}'s embedded example")
 
 
 def load_campaign(path: str | Path) -> CampaignSpec:
-    """Read and validate a campaign file.
+    """Read and validate a campaign file, within the limits in force (:mod:`stability.limits`).
+
+    At most ``max_file_bytes + 1`` bytes are read; bytes that are not UTF-8, deep nesting, long
+    integers and non-finite or huge numbers are refused naming the entry, and the number of points
+    is computed (never enumerated) and checked against ``max_points``.
 
     Raises
     ------
     SpecError
-        An unreadable or invalid file, naming the field and the value.
+        An unreadable or invalid file, naming the field and the value
+        (``CAMPAIGN.toml 'f16.toml': grid[0].values[0]: expected a finite number, got nan``).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> _ = (folder / "c.toml").write_text('[campaign]\\ndesign = "delay-stability"\\n'
+    ...                                    '[[grid]]\\nkey = "system.h"\\nrange = [1.0, 4.0, 1000000000]\\n')
+    >>> load_campaign(folder / "c.toml")
+    Traceback (most recent call last):
+    ...
+    stability.errors.LimitError: grid[0].range: points 1000000000 exceeds the limit of 10000000 (--max-points to raise it)
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise SpecError("CAMPAIGN.toml", f"cannot read {str(path)!r} ({exc.strerror})") from exc
-    try:
-        table = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SpecError("CAMPAIGN.toml", f"{str(path)!r} is not valid TOML ({exc})") from exc
+    table = _parse(read_text(path, what="CAMPAIGN.toml"), f"CAMPAIGN.toml {str(path)!r}")
     return CampaignSpec.from_dict(table, folder=path.parent)

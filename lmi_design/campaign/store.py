@@ -32,7 +32,8 @@ def columns_for(spec: Any) -> tuple[str, ...]:
     Examples
     --------
     >>> from lmi_design.campaign.spec import CampaignSpec
-    >>> spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability", "outputs": ["bounds.h"]},
+    >>> spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability",
+    ...                                             "outputs": ["bounds.certified_delay[0]"]},
     ...                                "grid": [{"key": "system.h", "values": [1.0]}]})
     >>> columns_for(spec)[:8]
     ('point', 'digest', 'status', 'reason', 'system.h', 'draw', 'seed', 'draws')

@@ -150,13 +150,14 @@ def test_modes_and_link_drops():
         {"key": "system.h", "distribution": "poisson"}]}}, "random.vary[0].distribution", "'poisson'"),
     ({"campaign": {"design": "delay-stability"}, "check": [{"name": "t", "measured": "metrics.x", "bound": 1.0}]},
      "campaign.run", "'simulate' or 'both'"),
-    ({"campaign": {"design": "delay-stability", "outputs": ["h"]}}, "output 'h'", "bounds., metrics. or gains."),
+    ({"campaign": {"design": "delay-stability", "outputs": ["h"]}}, "campaign.outputs[0]",
+     "starting bounds., estimates., gains. or metrics., got 'h'"),
     ({"campaign": {"design": "delay-stability", "run": "simulate"}, "check": [
         {"name": "t", "measured": "metrics.x", "bound": 1.0, "relation": ">=", "horizon": "metrics.t_end"}]},
      "check[t].horizon", "'<=' or '<'"),
     ({"campaign": {"design": "delay-stability", "run": "simulate"}, "check": [
         {"name": "t", "measured": "metrics.x", "bound": 1.0, "horizon": "t_end"}]},
-     "output 't_end'", "bounds., metrics. or gains."),
+     "check[t].horizon", "starting bounds., estimates., gains. or metrics., got 't_end'"),
     ({"campaign": {"design": "delay-stability", "colour": 1}}, "campaign.colour", "unknown key"),
     ({"campaign": {"design": "delay-stability"}, "grid": [{"key": "system.h", "values": [1]},
                                                           {"key": "system.h", "values": [2]}]},
@@ -175,7 +176,7 @@ def test_cli_bad_input_exits_2_and_writes_nothing(tmp_path, capsys):
     assert main(["sweep", str(path), "--out", str(out), "--quiet"]) == 2
     assert "key 'system.hh'" in capsys.readouterr().err and not out.exists()
     assert main(["sweep", str(tmp_path / "missing.toml")]) == 2
-    assert "cannot read" in capsys.readouterr().err
+    assert "cannot be read" in capsys.readouterr().err  # stability.limits.read_text
     good = write_campaign(tmp_path, DELAY_GRID, "good.toml")
     assert main(["sweep", str(good), "--out", str(out), "--scheduler", "tcp://127.0.0.1:9", "--quiet"]) == 2
     assert "--scheduler" in capsys.readouterr().err and not out.exists()
@@ -237,7 +238,8 @@ def test_small_campaign_end_to_end_through_the_local_default(tmp_path, capsys):
     assert all(float(r["bounds.certified_delay[0]"]) == float(r["system.h"]) for r in ok)
     for row in ok:  # every certificate written is whole and verifies
         assert main(["verify", str(out / row["certificate"])]) == 0
-    assert "4/4  ok 1  failed 1  remaining 0" in captured.err  # the progress bar: 2 resumed, 2 run now
+    # the progress bar: 2 resumed, 2 run now, h = 8 refused by the conditions (an answer, not a failure)
+    assert "4/4  ok 1  infeasible 1  failed 0  remaining 0" in captured.err
     assert "status: ok 3, infeasible 1" in captured.out
     assert (out / "plots" / "curve_bounds_certified_delay_0.png").stat().st_size > 1000
     # a second run into the same folder is refused; --resume finds nothing to do
@@ -381,11 +383,12 @@ def test_a_missing_time_in_a_run_past_the_bound_is_a_violation_not_missing():
     assert plain.verdict(None, 10.0, 20.0) == "missing" and plain.verdict(float("inf"), 10.0) == "violated"
     assert timed.verdict(True, 10.0, 20.0) == "missing" and timed.verdict(3.0, None, 20.0) == "missing"
     spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability", "run": "simulate"},
-                                   "check": [{"name": "T", "measured": "metrics.t", "bound": "bounds.T",
-                                              "horizon": "metrics.t_end"}]})
+                                   "check": [{"name": "T", "measured": "metrics.t",
+                                              "bound": "bounds.certified_delay[0]", "horizon": "metrics.t_end"}]})
     from lmi_design.campaign.runner import _check_values
 
-    assert _check_values(spec, {"metrics.t": None, "bounds.T": 10.0, "metrics.t_end": 20.0}) == {"check.T": "violated"}
+    assert _check_values(spec, {"metrics.t": None, "bounds.certified_delay[0]": 10.0, "metrics.t_end": 20.0}) == {
+        "check.T": "violated"}
 
 
 # --- the shipped campaigns -------------------------------------------------------------------------
@@ -438,20 +441,21 @@ def test_design_once_refuses_an_uncertified_base_and_reverifies_each_point(tmp_p
 
 
 def test_two_axis_summary_frontier_and_plots_from_synthetic_rows(tmp_path):
-    spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability", "outputs": ["bounds.x"]},
+    delay = "bounds.certified_delay[0]"
+    spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability", "outputs": [delay]},
                                    "grid": [{"key": "system.h", "values": [1.0, 2.0]},
                                             {"key": "lkf.order", "values": [1, 2, 3]}]})
     rows = []
     for n, (h, order) in enumerate(itertools.product([1.0, 2.0], [1, 2, 3])):
         ok = order <= (3 if h == 1.0 else 1)  # h = 1: all certified; h = 2: only order 1
         rows.append({"point": str(n), "status": "ok" if ok else "infeasible", "reason": "" if ok else "refused",
-                     "system.h": repr(h), "lkf.order": str(order), "bounds.x": repr(h * order) if ok else "",
+                     "system.h": repr(h), "lkf.order": str(order), delay: repr(h * order) if ok else "",
                      "values": "{}"})
     text = summarise(spec, rows)
     assert "system.h = 1.0: 3 (3 of 3 points ok)" in text and "system.h = 2.0: 1 (1 of 3 points ok)" in text
-    assert "bounds.x: min 1, median 2, max 3 over 4 ok points" in text
+    assert "bounds.certified_delay[0]: min 1, median 2, max 3 over 4 ok points" in text
     names = {p.name for p in plot_campaign(spec, rows, tmp_path)}
-    assert names == {"heatmap_bounds_x.png", "curves_bounds_x.png"}
+    assert names == {"heatmap_bounds_certified_delay_0.png", "curves_bounds_certified_delay_0.png"}
 
 
 def test_parquet_needs_pyarrow_or_writes_the_table(tmp_path):
