@@ -195,7 +195,7 @@ class InputBound:
 #: is at most its square, 1e100, and a product of two such entries (what an interior-point Schur
 #: complement or a Cholesky step forms) at most 1e200, far below float64's 1.8e308.
 LKF_SCALE = 1e50
-_SCALE = Fraction(10**50)
+_SCALE = Fraction(LKF_SCALE)  # the float itself, so that an entry of exactly 1e50 at h = 1 passes
 
 
 def _largest_entry(matrix: np.ndarray) -> tuple[Fraction, tuple[int, ...]]:

@@ -292,8 +292,9 @@ def _numeric_array(value: np.ndarray, name: str, shape: tuple[int | None, ...], 
 
             check_size(got, limit[0], name, limit[1])
         if (want is not None and got != want) or (square and depth == len(shape) - 1 and got != value.shape[-2]):
-            raise DimensionError(name, f"expected shape {tuple(s if s is not None else '·' for s in shape)}"
-                                       f"{' (square)' if square else ''}{why}, got {value.shape}")
+            wanted = ", ".join(str(s) if s is not None else "·" for s in shape) + ("," if len(shape) == 1 else "")
+            raise DimensionError(name, f"expected shape ({wanted}){' (square)' if square else ''}{why}, "
+                                       f"got {value.shape}")
     array = np.array(value, dtype=np.float64, copy=True)
     bad = np.argwhere(~np.isfinite(array))
     if bad.size:

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 from lmi_design.designs._common import check_keys, fixed_grid
-from stability._checks import finite_number, grid_steps
+from stability._checks import finite_number, grid_steps, real_array
 from stability.errors import GraphError, SpecError
 from stability.limits import check_size
 from stability.wu2025_problem import WU2025_PROBLEM, AttitudeProblem
@@ -140,6 +140,9 @@ class AttitudeSelftriggeredSpec:
         for key in ("pinning", "adjacency"):  # N + 1 agents, checked before anything N×N is read or built
             if isinstance(graph, Mapping) and isinstance(graph.get(key), (list, tuple)):
                 check_size(len(graph[key]) + 1, "max_agents", f"graph.{key}", "agents (followers + the leader)")
+        if isinstance(graph, Mapping) and "pinning" in graph:
+            # read here so that an entry is named graph.pinning[k] (the problem reads it as a 1×N table)
+            real_array(graph["pinning"], "graph.pinning", (None,))
         try:
             problem = AttitudeProblem.from_dict({k: v for k, v in config.items() if k != "simulation"})
         except GraphError as exc:  # the problem's message names the agents, not the section
