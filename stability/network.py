@@ -163,7 +163,6 @@ class Network:
                 f"expected {n}×{n} (n_followers + n_leaders = {nf} + {nl}), "
                 f"got {a.shape[0]}×{a.shape[1]}",
             )
-        _check_agents(nf, nl, "adjacency")
         bad = np.argwhere(~np.isfinite(a))
         if bad.size:
             i, j = bad[0]
