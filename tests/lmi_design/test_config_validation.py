@@ -203,6 +203,26 @@ def test_f8_cli_exits_2_naming_the_field(tmp_path, capsys, pattern, replacement,
     refused(tmp_path, capsys, "delay-stability", edited("delay-stability", pattern, replacement), field)
 
 
+@pytest.mark.parametrize(("design", "pattern", "replacement", "message"), [
+    ("delay-stability", r"^h = 4\.0", "h = 1e308", "system.h: 1e+308 is too large"),
+    ("delay-stability", r"^A = .*", "A = [[-1e308, 0.0], [0.0, -0.9]]",
+     "system.A[0][0]: 1e+308 in magnitude is too large for the delay h = 4"),
+    ("bipartite-switching", r'^topologies = "kang2025"',
+     '[topologies]\nfollowers = 2\nleaders = 1\n[[topologies.topology]]\nname = "s1"\n'
+     "edges = [[1, 2, 1e308], [2, 1, 1e308], [1, 3, 1.0], [2, 3, 1.0]]",
+     "topologies.topology[0].edges[0]: weight 1e+308 is too large"),
+])
+def test_f8_f17_past_a_raised_magnitude_limit_the_spec_answers(tmp_path, capsys, design, pattern, replacement,
+                                                                message) -> None:
+    # --max-magnitude lifts the reader's generic bound; what only the spec knows still holds
+    config, out = tmp_path / "c.toml", tmp_path / "c.json"
+    config.write_text(edited(design, pattern, replacement), encoding="utf-8")
+    code, text, elapsed = run([design, "--config", str(config), "--out", str(out), "--quiet",
+                               "--max-magnitude", "1.7e308"], capsys)
+    assert code == 2 and message in text and "Traceback" not in text, text
+    assert elapsed < QUICK and not out.exists()
+
+
 def test_f8_containment_delays_and_matrices() -> None:
     config = tomllib.loads(example_text("containment-delay"))
     spec_type = get_design("containment-delay").spec_type
