@@ -70,7 +70,10 @@ def enclosure_reject(T_hat: np.ndarray, Delta: np.ndarray, m: Fraction) -> TierO
     det["lambda_min_A_estimate"] = lam_min_A
     n = T.shape[0]
     # ‖Δ‖₂ <= ‖Δ‖_F moves the eigenvalue at most that far; below it the bound cannot go negative.
-    clearly = 10.0 * n * _U_FLOAT * max(abs(w_min), abs(w_max)) + 4.0 * _U_FLOAT * mf + float(np.linalg.norm(radius))
+    # The threshold only decides whether an exact check is tried: a Frobenius norm that overflows is
+    # +inf, which rightly means "never clearly" — not a warning for the user (entries near 1e300).
+    with np.errstate(over="ignore"):
+        clearly = 10.0 * n * _U_FLOAT * max(abs(w_min), abs(w_max)) + 4.0 * _U_FLOAT * mf + float(np.linalg.norm(radius))
     if not lam_min_A < -clearly:
         return TierOutcome(note=f"λmin(A) ≈ {lam_min_A:.3g} is not clearly below the enclosure's width", details=det)
     v = _min_eigenvector(T, block_of_min)
