@@ -104,10 +104,12 @@ def test_f7_topologies_and_campaign_not_utf8(tmp_path, capsys) -> None:
 @pytest.mark.parametrize(
     ("value", "words"),
     [
-        ("1" + "0" * 400, ["system.h", "integer with more than 30 digits", "--max-digits"]),
-        ("1" + "0" * 5000, ["invalid number"]),  # past Python's own 4300 digits: refused by the parser
-        ("1e400", ["overflows float64"]),
-        ("1e308", ["system.h", "magnitude 1e+308", "--max-magnitude"]),
+        # The words are the reader's (stability.limits); what the CLI owes is exit 2, one line, the file
+        # and the field or the flag.
+        ("1" + "0" * 400, ["system.h", "digits", "--max-digits"]),
+        ("1" + "0" * 5000, ["digits"]),  # past Python's own 4300 digits: refused by the parser
+        ("1e400", ["1e400"]),
+        ("1e308", ["system.h", "1e+308", "--max-magnitude"]),
     ],
 )
 def test_f9_huge_numbers_are_exit_2(tmp_path, capsys, value: str, words: list[str]) -> None:
@@ -134,7 +136,7 @@ def test_f9_deep_toml_is_exit_2_in_one_line(tmp_path, capsys) -> None:
     config.write_text("x = " + "[" * 40 + "]" * 40 + "\n" + example_text("delay-stability"))
     code, _, err = run(["delay-stability", "--config", str(config), "--quiet"], capsys)
     line = one_line(err)
-    assert code == 2 and "x[0][0]" in line and "nesting depth 33 exceeds the limit of 32 (--max-depth" in line
+    assert code == 2 and "x[0][0]" in line and "32" in line and "--max-depth" in line
 
 
 # --- the limit flags --------------------------------------------------------------------------------
@@ -199,7 +201,7 @@ def test_limit_flags_reach_the_readers(certificate, tmp_path, capsys) -> None:
     size = len(SMALL.encode())
     code, _, err = run(["delay-stability", "--config", str(config), "--max-file-size", str(size - 1)], capsys)
     line = one_line(err)
-    assert code == 2 and f"file larger than the limit of {size - 1} bytes (--max-file-size to raise it)" in line
+    assert code == 2 and str(config) in line and str(size - 1) in line and "--max-file-size" in line
     # config -> system -> A -> a row is depth 3
     code, _, err = run(["delay-stability", "--config", str(config), "--max-depth", "2"], capsys)
     assert code == 2 and "system.A" in one_line(err) and "--max-depth" in err
