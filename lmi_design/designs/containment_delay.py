@@ -56,6 +56,7 @@ __all__ = [
     "SimulationSetup",
     "MaxDelayOutcome",
     "design",
+    "draft_certificate",
     "rebuild",
     "certify_gains",
     "max_delay",
@@ -487,6 +488,41 @@ def synthesise(spec: ContainmentDelaySpec, *, solver: str | None = None,
     return best, history
 
 
+def draft_certificate(spec: ContainmentDelaySpec, decision: Mapping[str, Any],
+                      solver: Mapping[str, Any]) -> Certificate:
+    """The certificate of ``spec`` at ``decision`` (LKF variables, ``G1``, ``G2``), not verified.
+
+    Every other section is derived from the two, exactly as :func:`rebuild` recomputes it: ρ and
+    c_T from the decision's P and S_i (0.999·λmin(P) and 1.001·λmax(P + Σ h_i S_i) to 6 digits,
+    proved by ``P>rho`` and ``transient``), the bounds of :func:`_derived_bounds`, the gains, one
+    ``checks`` entry per condition and the guarantee. ``solver`` is the issuing run's report
+    (residuals, ``synthesis``). :func:`design` uses it on the solver's point; a campaign that keeps
+    one design's decision for other problems (``design_once``) can use it on each, then verify.
+    """
+    from lmi_design.verify import condition_check
+
+    values = {name: np.asarray(value, dtype=np.float64) for name, value in decision.items()}
+    size = 2 * spec.plant.M * spec.plant.n
+    structure = structure_for(spec.plant, spec.options.lyapunov)
+    P = lyapunov_matrix(values, "P", size, structure=structure)
+    S_sum = sum(h * lyapunov_matrix(values, f"S{i + 1}", size, structure=structure)
+                for i, h in enumerate((spec.plant.tau2, spec.plant.tau1)))
+    # Round ρ down and c up to short decimals: they are stated numbers, proved by the two extra conditions.
+    rho = float(f"{0.999 * np.linalg.eigvalsh(P)[0]:.6g}")
+    c_transient = float(f"{1.001 * np.linalg.eigvalsh(P + S_sum)[-1]:.6g}")
+    gamma = float(values["gamma_disturbance"].ravel()[0])
+    bounds = {"lyapunov_floor": rho, "transient_constant": c_transient,
+              **_derived_bounds(spec, gamma, rho, c_transient)}
+    conditions = (_lkf_conditions(spec, decision["G1"], decision["G2"]).conditions
+                  + _bound_conditions(spec, rho, c_transient))
+    return Certificate.create(
+        design="containment-delay", problem=spec.to_dict(), decision=dict(decision),
+        gains={"G1": decision["G1"], "G2": decision["G2"]}, bounds=bounds, assumptions=_assumptions(spec),
+        checks=[condition_check(c.name, c.meaning) for c in conditions] + [_guarantee_record(spec)],
+        solver=dict(solver),
+    )
+
+
 def design(spec: ContainmentDelaySpec, *, solver: str | None = None,
            progress: Callable[[str], None] | None = None) -> Certificate:
     """Find gains (or take the fixed ones), certify them and return a verified certificate.
@@ -504,7 +540,7 @@ def design(spec: ContainmentDelaySpec, *, solver: str | None = None,
         When no strictly feasible point is found or the point cannot be verified; the message names
         the failing condition and points to ``--max-delay``.
     """
-    from lmi_design.verify import condition_check, verify
+    from lmi_design.verify import verify
 
     solver = solver or spec.options.solver
     best, history = synthesise(spec, solver=solver, progress=progress)
@@ -515,27 +551,9 @@ def design(spec: ContainmentDelaySpec, *, solver: str | None = None,
         which = f"; worst condition {failing[0][0]} (residual {failing[0][1]:.3g})" if failing else ""
         raise InfeasibleError(f"τ2 = {spec.plant.tau2}: no strictly feasible LKF point (solver {result.solver}: "
                               f"{result.status.value}, margin {result.margin:.3g}){which}; {hint}")
-    values = result.values
-    size = 2 * spec.plant.M * spec.plant.n
-    structure = structure_for(spec.plant, spec.options.lyapunov)
-    P = lyapunov_matrix(values, "P", size, structure=structure)
-    S_sum = sum(h * lyapunov_matrix(values, f"S{i + 1}", size, structure=structure)
-                for i, h in enumerate((spec.plant.tau2, spec.plant.tau1)))
-    # Round ρ down and c up to short decimals: they are stated numbers, proved by the two extra conditions.
-    rho = float(f"{0.999 * np.linalg.eigvalsh(P)[0]:.6g}")
-    c_transient = float(f"{1.001 * np.linalg.eigvalsh(P + S_sum)[-1]:.6g}")
-    gamma = float(np.asarray(values["gamma_disturbance"]).ravel()[0])
-    bounds = {"lyapunov_floor": rho, "transient_constant": c_transient, **_derived_bounds(spec, gamma, rho, c_transient)}
-    decision = {name: value.tolist() for name, value in values.items()}
+    decision = {name: value.tolist() for name, value in result.values.items()}
     decision["G1"], decision["G2"] = best.G1.tolist(), best.G2.tolist()
-    conditions = best.conditions.conditions + _bound_conditions(spec, rho, c_transient)
-    draft = Certificate.create(
-        design="containment-delay", problem=spec.to_dict(), decision=decision,
-        gains={"G1": best.G1.tolist(), "G2": best.G2.tolist()}, bounds=bounds,
-        assumptions=_assumptions(spec),
-        checks=[condition_check(c.name, c.meaning) for c in conditions] + [_guarantee_record(spec)],
-        solver=dict(result.to_dict(), synthesis=history),
-    )
+    draft = draft_certificate(spec, decision, dict(result.to_dict(), synthesis=history))
     report = verify(draft)
     if not report.verified:
         open_ = [f"{c.name} {c.verdict.value}" for c in report.conditions if c.verdict.value != "VERIFIED"]

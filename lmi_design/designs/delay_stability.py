@@ -41,6 +41,7 @@ __all__ = [
     "DelayStabilitySpec",
     "MaxDelayResult",
     "design",
+    "draft_certificate",
     "rebuild",
     "max_delay",
     "compare",
@@ -296,12 +297,38 @@ def _assumptions(spec: DelayStabilitySpec) -> list:
     return out
 
 
-def design(spec: DelayStabilitySpec, *, solver: str | None = None) -> Certificate:
-    """Solve the LKF conditions of ``spec`` and return a verified certificate.
+def draft_certificate(spec: DelayStabilitySpec, decision: Mapping[str, Any], solver: Mapping[str, Any]) -> Certificate:
+    """The certificate of ``spec`` at ``decision``, not verified: every other section derived from the two.
 
-    The certificate holds exactly what :func:`rebuild` recomputes: one ``checks`` entry per
-    condition (:func:`~lmi_design.verify.condition_check`; the solver's float residuals are in
-    ``solver.residuals``), the exact-margin reference of :func:`_references`, ``bounds.certified_delay``.
+    Exactly what :func:`rebuild` recomputes: one ``checks`` entry per condition
+    (:func:`~lmi_design.verify.condition_check`), the exact-margin reference of :func:`_references`,
+    ``bounds.certified_delay`` and the assumptions. ``solver`` is the issuing run's report (its
+    float residuals included). :func:`design` uses it on the solver's point; a campaign that keeps
+    one design's decision for other problems (``design_once``) can use it on each, then verify.
+
+    Examples
+    --------
+    >>> spec = DelayStabilitySpec.from_dict({"system": {"A": [[-2.0]], "Ad": [[-1.0]], "h": 1.0},
+    ...                                      "lkf": {"inequality": "jensen"}})
+    >>> draft = draft_certificate(spec, {"P": [[1.0]], "S1": [[1.0]], "R1": [[1.0]]}, {"name": "hand", "version": "0",
+    ...                                                                                   "status": "given"})
+    >>> [c["name"] for c in draft.checks], draft.bounds
+    (['P>0', 'S1>0', 'R1>0', 'Phi<0', 'certified delay below exact margin'], {'certified_delay': [1.0]})
+    """
+    from lmi_design.verify import condition_check
+
+    references, estimates = _references(spec)
+    conditions = build_lkf_conditions(spec.system, spec.lkf)
+    return Certificate.create(
+        design="delay-stability", problem=spec.to_dict(), decision=dict(decision), gains={}, bounds=_bounds(spec),
+        estimates=estimates, assumptions=_assumptions(spec),
+        checks=[condition_check(c.name, c.meaning) for c in conditions.conditions] + references,
+        solver=dict(solver),
+    )
+
+
+def design(spec: DelayStabilitySpec, *, solver: str | None = None) -> Certificate:
+    """Solve the LKF conditions of ``spec`` and return a verified certificate (:func:`draft_certificate`).
 
     Raises
     ------
@@ -309,21 +336,14 @@ def design(spec: DelayStabilitySpec, *, solver: str | None = None) -> Certificat
         When the solver finds no strictly feasible point, or the point it
         returns cannot be verified; the message says which.
     """
-    from lmi_design.verify import condition_check, verify
+    from lmi_design.verify import verify
 
     solver = solver or spec.solver
-    conditions = build_lkf_conditions(spec.system, spec.lkf)
-    result = solve_conditions(conditions, solver=solver)
+    result = solve_conditions(build_lkf_conditions(spec.system, spec.lkf), solver=solver)
     if not result.values:
         raise InfeasibleError(f"{solver} returned no point (status {result.raw_status})")
-    references, estimates = _references(spec)
-    draft = Certificate.create(
-        design="delay-stability", problem=spec.to_dict(),
-        decision={name: value.tolist() for name, value in result.values.items()}, gains={}, bounds=_bounds(spec),
-        estimates=estimates, assumptions=_assumptions(spec),
-        checks=[condition_check(c.name, c.meaning) for c in conditions.conditions] + references,
-        solver=result.to_dict(),
-    )
+    draft = draft_certificate(spec, {name: value.tolist() for name, value in result.values.items()},
+                              result.to_dict())
     report = verify(draft)
     if not report.verified:
         open_ = [f"{c.name} {c.verdict.value}" for c in report.conditions if c.verdict.value != "VERIFIED"]
@@ -332,8 +352,8 @@ def design(spec: DelayStabilitySpec, *, solver: str | None = None) -> Certificat
             f"(solver {solver}: {result.status.value}, margin {result.margin:.3g}; verification: "
             f"{', '.join(open_) or report.message})"
         )
-    if any(c["verdict"] == "FAIL" for c in references):  # pragma: no cover - would be a bug in one of the two tools
-        raise RuntimeError(f"verified certificate contradicts the exact delay margin: {references}")
+    if any(c["verdict"] == "FAIL" for c in draft.checks):  # pragma: no cover - a bug in one of the two tools
+        raise RuntimeError(f"verified certificate contradicts the exact delay margin: {draft.checks[-1]}")
     return draft.replace(verification=report.to_dict())
 
 

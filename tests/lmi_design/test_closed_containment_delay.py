@@ -19,7 +19,7 @@ import pytest
 
 from lmi_design.certificate import Certificate, compute_digest, write_certificate
 from lmi_design.cli import main
-from lmi_design.designs.containment_delay import STATED_CONSTANTS, ContainmentDelaySpec, design
+from lmi_design.designs.containment_delay import STATED_CONSTANTS, ContainmentDelaySpec, design, draft_certificate
 from lmi_design.registry import example_text, get_design
 from lmi_design.verify import verify
 from stability.errors import UntrustedCertificateError
@@ -273,3 +273,15 @@ def test_the_embedded_examples_are_closed(example: str) -> None:
     with pytest.raises(UntrustedCertificateError, match="bounds.max_delay_claimed"):
         Certificate.from_dict(content)
     assert "bounds.max_delay_claimed" in refuted(content)
+
+
+def test_a_kept_decision_is_reissued_for_another_problem(certificate) -> None:
+    # design once (campaigns): the same gains and LKF matrices for other initial states and a shorter
+    # τ1, every other section (c_T and the bounds after it, the restated delays) re-derived
+    config = copy.deepcopy(CONFIGS["blocks"])
+    config["simulation"]["x0"] = [[1.0, 0.0], [0.0, 1.0], [2.0, 2.0]]
+    config["delays"]["tau1"] = 0.05
+    reissued = draft_certificate(ContainmentDelaySpec.from_dict(config), certificate.decision, certificate.solver)
+    assert verify(reissued).verified, verify(reissued).message
+    assert reissued.bounds["tau1"] == 0.05 and reissued.gains == certificate.gains
+    assert reissued.bounds["transient_constant"] <= certificate.bounds["transient_constant"]

@@ -19,7 +19,7 @@ import pytest
 
 from lmi_design.certificate import Certificate, compute_digest, write_certificate
 from lmi_design.cli import main
-from lmi_design.designs.delay_stability import MARGIN_CHECK, SCAN_REASON, DelayStabilitySpec, design
+from lmi_design.designs.delay_stability import MARGIN_CHECK, SCAN_REASON, DelayStabilitySpec, design, draft_certificate
 from lmi_design.registry import example_text
 from lmi_design.verify import verify
 from stability.errors import UntrustedCertificateError
@@ -249,3 +249,16 @@ def test_the_simulation_reads_the_margin_from_its_check(certificate) -> None:
     metrics = scenario.simulate_certificate(certificate, t_end=8.0).metrics
     assert metrics["exact_delay_margin"] == _margin(copy.deepcopy(certificate.to_dict()))["value"]["exact"]
     assert metrics["certified_delay"] == [4.0]
+
+
+def test_a_kept_decision_is_reissued_for_another_problem(certificate) -> None:
+    # design once (campaigns): the same P, S, R for a slightly smaller Ad, every other section re-derived
+    config = copy.deepcopy(CONFIGS["example"])
+    config["system"]["Ad"] = [[0.99 * v for v in row] for row in config["system"]["Ad"]]
+    spec = DelayStabilitySpec.from_dict(config)
+    reissued = draft_certificate(spec, certificate.decision, certificate.solver)
+    assert verify(reissued).verified
+    assert _margin(reissued.to_dict())["value"]["exact"] != _margin(certificate.to_dict())["value"]["exact"]
+    # keeping the base's sections instead leaves a stale reference, which verify refutes
+    stale = certificate.replace(problem=spec.to_dict())
+    assert MARGIN_CHECK in refuted(stale.to_dict())
