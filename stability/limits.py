@@ -174,7 +174,10 @@ def read_text(path: str | os.PathLike, *, what: str) -> str:
     limit = current().max_file_bytes
     try:
         with open(source, "rb") as stream:
-            data = stream.read(limit + 1)
+            # read(n) allocates n bytes up front: ask for no more than the file can hold (a FIFO or a
+            # growing file reports less, and the limit + 1 read still bounds what is taken)
+            size = os.fstat(stream.fileno()).st_size
+            data = stream.read(min(size, limit) + 1 if size > 0 else limit + 1)
     except OSError as exc:
         raise SpecError(f"{what} {str(source)!r}", f"cannot be read ({exc.strerror or exc})") from exc
     if len(data) > limit:
@@ -236,7 +239,8 @@ def check_tree(value: Any, where: str = "") -> None:
                                  f"the limit ({FLAGS['max_digits']} to raise it)", limit="max_digits", value=None)
         elif isinstance(item, float):
             if not math.isfinite(item):
-                raise SpecError(path or "document", f"expected a finite number, got {item!r}")
+                beyond = " (a literal beyond float64's range, such as 1e400, reads as inf)" if math.isinf(item) else ""
+                raise SpecError(path or "document", f"expected a finite number{beyond}, got {item!r}")
             if abs(item) > limits.max_magnitude:
                 raise _exceeded(path or "document", "magnitude", f"{item:g}", "max_magnitude")
 
@@ -257,13 +261,6 @@ def _parse_int(digits: str) -> int:
         raise LimitError("number", f"integer of {len(digits.lstrip('-'))} digits exceeds the limit of {limit} "
                          f"({FLAGS['max_digits']} to raise it)", limit="max_digits", value=len(digits))
     return int(digits)
-
-
-def _parse_float(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value):
-        raise SpecError("number", f"{text} overflows float64")
-    return value
 
 
 def _reject_constant(token: str) -> None:
@@ -290,8 +287,9 @@ def parse_json(text: str, *, what: str) -> Any:
     stability.errors.DuplicateKeyError: certificate: duplicate key 'a' in a JSON object (a reader that keeps the first would see another document than the digest covers)
     """
     try:
+        # an overflowing literal (1e400) parses to inf, which check_tree then names by its path
         document = json.loads(text, object_pairs_hook=_no_duplicates, parse_int=_parse_int,
-                              parse_float=_parse_float, parse_constant=_reject_constant)
+                              parse_constant=_reject_constant)
     except RecursionError:
         raise _exceeded(what, "nesting depth", "over 900", "max_depth") from None
     except DuplicateKeyError as exc:
@@ -319,15 +317,16 @@ def parse_toml(text: str, *, what: str) -> dict:
     --------
     >>> parse_toml("a = [1, 2.5]", what="config")
     {'a': [1, 2.5]}
-    >>> parse_toml("h = 1e400", what="config")
+    >>> parse_toml("[system]\\nh = 1e400", what="config")
     Traceback (most recent call last):
     ...
-    stability.errors.SpecError: config: number: 1e400 overflows float64
+    stability.errors.SpecError: config: system.h: expected a finite number (a literal beyond float64's range, such as 1e400, reads as inf), got inf
     """
     import tomllib
 
     try:
-        document = tomllib.loads(text, parse_float=_parse_float)
+        # nan, inf and overflowing literals (1e400) parse to non-finite floats, which check_tree names
+        document = tomllib.loads(text)
     except RecursionError:
         raise _exceeded(what, "nesting depth", "over 900", "max_depth") from None
     except SpecError as exc:

@@ -400,20 +400,18 @@ NON_FINITE = [("[nan]", "grid[0].values[0]", "nan"), ("[1.0, inf]", "grid[0].val
 def test_f16_a_non_finite_grid_value_names_the_entry(tmp_path, values, entry, shown):
     with pytest.raises(SpecError) as caught:
         load_campaign(campaign_file(tmp_path, F16.format(values=values)))
-    assert str(caught.value).endswith(f"c.toml': {entry}: expected a finite number, got {shown}")
+    message = str(caught.value)
+    assert f"c.toml': {entry}: expected a finite number" in message and message.endswith(f", got {shown}")
 
 
-@pytest.mark.xfail(strict=True, reason="the CLI reads a campaign with stability.limits.parse_toml, whose float "
-                                       "parser refuses nan before its path is known ('number: nan overflows "
-                                       "float64'); load_campaign names the entry (the test above)")
 @pytest.mark.parametrize("values, entry, shown", NON_FINITE[:1])
 def test_f16_through_the_cli_exit_2_naming_the_entry(tmp_path, capsys, values, entry, shown):
     path = campaign_file(tmp_path, F16.format(values=values))
     out = tmp_path / "out"
     assert main(["sweep", str(path), "--out", str(out), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert "Traceback" not in err and not out.exists()  # holds today
-    assert f"{entry}: expected a finite number, got {shown}" in err
+    assert "Traceback" not in err and not out.exists()
+    assert f"{entry}: expected a finite number" in err and f", got {shown}" in err
 
 
 def test_a_table_built_in_python_is_bounded_too():
@@ -426,7 +424,7 @@ def test_a_table_built_in_python_is_bounded_too():
 @pytest.mark.parametrize("text, words", [
     ('[campaign]\ndesign = "delay-stability"\n[[grid]]\nkey = "system.h"\nvalues = [1' + "0" * 400 + "]\n",
      "grid[0].values[0]: integer with more than 30 digits"),
-    ('[campaign]\ndesign = "delay-stability"\nseed = 1e400\n', "1e400"),
+    ('[campaign]\ndesign = "delay-stability"\nseed = 1e400\n', "campaign.seed: expected a finite number"),
     ('[campaign]\ndesign = "delay-stability"\nx = ' + "[" * 3000 + "]" * 3000 + "\n", "nesting depth"),
     ('[campaign]\ndesign = "delay-stability"\n[[grid]]\nkey = "system.h"\nvalues = [1e200]\n',
      "grid[0].values[0]: magnitude 1e+200 exceeds the limit"),
