@@ -33,6 +33,7 @@ from lmi_design.campaign.progress import Progress
 from lmi_design.campaign.spec import CampaignSpec, GridRange, integer_at_least, load_campaign
 from lmi_design.campaign.store import ResultStore, columns_for
 from lmi_design.campaign.task import PointResult, run_points
+from stability import limits
 from lmi_design.certificate import write_certificate
 from lmi_design.registry import get_design
 from stability.errors import SpecError
@@ -325,7 +326,7 @@ def run_campaign(campaign: CampaignSpec | str | os.PathLike, out: str | os.PathL
             def submit(chunk: list[CampaignPoint]) -> None:
                 head = chunk[0]
                 key = f"points-{head.index}-{len(chunk)}-{head.digest[7:23]}"
-                future = client.submit(run_points, chunk, shared, key=key, pure=False)
+                future = client.submit(run_points, chunk, shared, limits=limits.current(), key=key, pure=False)
                 in_flight[future.key] = chunk
                 pending.add(future)
 

@@ -21,6 +21,7 @@ from typing import Any
 
 from lmi_design.campaign.points import CampaignPoint
 from stability.errors import GraphError, MatrixValidationError, SolverError, SpecError
+from stability.limits import Limits, using
 
 __all__ = ["PointResult", "run_point", "run_points", "flatten", "flatten_certificate", "STATUSES"]
 
@@ -232,7 +233,8 @@ class _Point:
             self.settle("ok", **self.kept)
 
 
-def run_points(points: Sequence[CampaignPoint], base_certificate: Any = None) -> list[PointResult]:
+def run_points(points: Sequence[CampaignPoint], base_certificate: Any = None, *,
+               limits: Limits | None = None) -> list[PointResult]:
     """Run several points in one task: each designed (or rebased) and verified on its own, then the
     ones to simulate simulated together.
 
@@ -251,7 +253,15 @@ def run_points(points: Sequence[CampaignPoint], base_certificate: Any = None) ->
     ...                                "grid": [{"key": "ugv.R_in", "values": [3.0, 7.0]}]})
     >>> [r.status for r in run_points(list(expand_points(spec)))]
     ['ok', 'invalid']
+
+    ``limits`` (the caller's :func:`stability.limits.current`) applies to the points here, in
+    whichever process runs them.
     """
+    if limits is not None:
+        # the driver's limits (flags such as --max-agents) live in its context; a worker starts with
+        # the defaults, so the task carries them
+        with using(limits):
+            return run_points(points, base_certificate)
     stages = [_Point(point) for point in points]
     verified: dict[str, Any] = {}
     for stage in stages:

@@ -472,3 +472,18 @@ def test_progress_counts_infeasible_apart_from_failed():
     state = Progress(total=10, skipped=0, done=6, failed=1, elapsed=3.0, infeasible=2)
     assert "ok 3  infeasible 2  failed 1  remaining 4" in state.line()
     assert "ok 6  infeasible 0  failed 0" in Progress(total=6, skipped=0, done=6, failed=0, elapsed=1.0).line()
+
+
+def test_the_callers_limits_travel_with_each_task() -> None:
+    # a worker process starts with the default limits; run_points applies the driver's
+    from lmi_design.campaign.points import expand_points
+    from lmi_design.campaign.spec import CampaignSpec
+    from lmi_design.campaign.task import run_points
+    from stability.limits import Limits
+
+    spec = CampaignSpec.from_dict({"campaign": {"design": "delay-stability"},
+                                   "grid": [{"key": "system.h", "values": [1.0]}]})
+    points = list(expand_points(spec))
+    assert [r.status for r in run_points(points)] == ["ok"]
+    tight = run_points(points, limits=Limits(max_states=1))
+    assert tight[0].status == "invalid" and "--max-states" in tight[0].reason
