@@ -141,9 +141,18 @@ def _byte_mutation(text: str, kind: str | None, data: st.DataObject) -> bytes:
     return raw
 
 
+def _zeros(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _zeros(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_zeros(v) for v in value]
+    return 0.0 if isinstance(value, float) and value == 0.0 else value
+
+
 def _canonical(value: Any) -> str:
-    # json keeps 1, 1.0 and true apart, which Python's == does not
-    return json.dumps(value, sort_keys=True, allow_nan=True)
+    # json keeps 1, 1.0 and true apart, which Python's == does not; -0.0 is the number 0.0 (a problem
+    # with -0.0 for 0.0 is the same problem, and its certificate says the same)
+    return json.dumps(_zeros(value), sort_keys=True, allow_nan=True)
 
 
 def _run(args: list[str]) -> tuple[int, str, float]:
