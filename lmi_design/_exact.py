@@ -7,18 +7,26 @@ verification proves definite is the mathematical condition at the stored
 numbers, not a rounded evaluation of it.
 
 Matrix products go through integer arithmetic (common denominators) because
-that avoids a gcd per multiply-add, which dominates Fraction matmul.
+that avoids a gcd per multiply-add, which dominates Fraction matmul.  A whole
+condition is summed the same way (:class:`ScaledIntegers`): each term is an
+integer matrix times one rational scale, the terms are brought to a common
+scale with integer multipliers, and Fractions are made once per entry of the
+result, not once per entry of every intermediate product (a 256 × 256
+condition of five terms: 7 s before, see ``evaluate_exact``).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from fractions import Fraction
-from typing import Iterable
+from typing import Iterable, Sequence
 
 import numpy as np
 
-__all__ = ["as_rational", "rational_matmul", "rational_identity", "rational_zeros", "to_float"]
+from lmi_design._rational import integer_matrix
+
+__all__ = ["as_rational", "rational_matmul", "rational_identity", "rational_zeros", "to_float", "ScaledIntegers"]
 
 
 def as_rational(values: object) -> np.ndarray:
@@ -79,3 +87,70 @@ def to_float(matrix: np.ndarray) -> np.ndarray:
     return np.array([float(v) for v in np.asarray(matrix, dtype=object).ravel()], dtype=np.float64).reshape(
         np.shape(matrix)
     )
+
+
+@dataclass(frozen=True)
+class ScaledIntegers:
+    """An exact rational matrix as ``scale · K``: ``K`` an object array of Python ints, ``scale`` a Fraction.
+
+    Products and sums stay in integers; :meth:`to_fractions` makes the Fraction matrix once.
+
+    Examples
+    --------
+    >>> a = ScaledIntegers.of(np.array([[0.5, 0.25]]))
+    >>> b = ScaledIntegers.of(np.array([[Fraction(1, 3)], [3]], dtype=object))
+    >>> (a @ b).to_fractions()
+    array([[Fraction(11, 12)]], dtype=object)
+    >>> ScaledIntegers.sum([a, a.scaled(Fraction(-1, 3))], (1, 2)).to_fractions()
+    array([[Fraction(1, 3), Fraction(1, 6)]], dtype=object)
+    """
+
+    K: np.ndarray
+    scale: Fraction
+
+    @classmethod
+    def of(cls, matrix: np.ndarray) -> "ScaledIntegers":
+        """The exact value of a float64 array (its binary rationals) or of an object array of Fraction/int."""
+        array = np.asarray(matrix)
+        if array.dtype != np.float64:
+            array = np.asarray(array, dtype=object)
+        K, scale = integer_matrix(array)
+        return cls(np.asarray(K, dtype=object).reshape(array.shape), Fraction(scale))
+
+    def __matmul__(self, other: "ScaledIntegers") -> "ScaledIntegers":
+        if self.K.shape[1] != other.K.shape[0]:
+            raise ValueError(f"inner dimensions differ: {self.K.shape} @ {other.K.shape}")
+        return ScaledIntegers(self.K.dot(other.K), self.scale * other.scale)
+
+    @property
+    def T(self) -> "ScaledIntegers":
+        """The transpose."""
+        return ScaledIntegers(self.K.T, self.scale)
+
+    def scaled(self, factor: Fraction | int) -> "ScaledIntegers":
+        """``factor · self`` (exact); a negative factor's sign goes into ``K``."""
+        factor = Fraction(factor)
+        if factor == 0:
+            return ScaledIntegers(np.zeros(self.K.shape, dtype=object), Fraction(1))
+        sign = -1 if factor < 0 else 1
+        return ScaledIntegers(self.K * sign if sign < 0 else self.K, self.scale * abs(factor))
+
+    @staticmethod
+    def sum(parts: Sequence["ScaledIntegers"], shape: tuple[int, int]) -> "ScaledIntegers":
+        """The exact sum, on the common scale ``gcd(numerators) / lcm(denominators)``."""
+        if not parts:
+            return ScaledIntegers(np.zeros(shape, dtype=object), Fraction(1))
+        numerator = math.gcd(*(p.scale.numerator for p in parts))
+        denominator = math.lcm(*(p.scale.denominator for p in parts))
+        common = Fraction(numerator, denominator)
+        total = np.zeros(shape, dtype=object)
+        for part in parts:
+            multiplier = part.scale / common  # an integer by the choice of ``common``
+            total = total + (part.K * int(multiplier) if multiplier != 1 else part.K)
+        return ScaledIntegers(total, common)
+
+    def to_fractions(self) -> np.ndarray:
+        """The Fraction object array ``scale · K``."""
+        p, q = self.scale.numerator, self.scale.denominator
+        flat = [Fraction(int(k) * p, q) for k in self.K.ravel()]
+        return np.array(flat, dtype=object).reshape(self.K.shape)

@@ -21,7 +21,7 @@ from typing import Literal, Mapping
 
 import numpy as np
 
-from lmi_design._exact import as_rational, rational_matmul, rational_zeros, to_float
+from lmi_design._exact import ScaledIntegers, as_rational, to_float
 
 __all__ = [
     "Variable", "Term", "MatrixCondition", "ConditionSet", "evaluate_exact", "evaluate_float", "evaluate_enclosure",
@@ -307,36 +307,53 @@ class ConditionSet:
         return {v.name: v.check_value(np.asarray(values[v.name], dtype=np.float64)) for v in self.variables}
 
 
-def _term_value(term: Term, value: np.ndarray | None, *, exact: bool) -> np.ndarray:
+def _term_value(term: Term, value: np.ndarray | None) -> np.ndarray:
+    """The float64 evaluation of one term (solvers and diagnostics only)."""
     # A 1×1 value multiplies L Rᵀ: that is a scalar variable times any pair
     # of factors, and equals L X Rᵀ when the factors have width one.
-    if exact:
-        if value is None or value.shape == (1, 1):
-            core = rational_matmul(term.left, term.right.T)
-            if value is not None:
-                core = core * Fraction(float(value[0, 0]))
-        else:
-            core = rational_matmul(rational_matmul(term.left, as_rational(value)), term.right.T)
+    left, right = term.float_factors()
+    if value is None:
+        core = left @ right.T
+    elif value.shape == (1, 1):
+        core = float(value[0, 0]) * (left @ right.T)
     else:
-        left, right = term.float_factors()
-        if value is None:
-            core = left @ right.T
-        elif value.shape == (1, 1):
-            core = float(value[0, 0]) * (left @ right.T)
-        else:
-            core = left @ value @ right.T
-    if exact and term.scale != 1:
-        core = core * term.scale
+        core = left @ value @ right.T
     return core + core.T if term.hermitian else core
 
 
-def _evaluate(condition: MatrixCondition, values: Mapping[str, np.ndarray], *, exact: bool) -> np.ndarray:
-    total = rational_zeros(condition.size, condition.size) if exact else np.zeros((condition.size, condition.size))
+def _term_exact(term: Term, value: np.ndarray | None) -> ScaledIntegers:
+    """One term exactly, as an integer matrix times a rational scale (no Fraction per product entry)."""
+    stored_left, stored_right = term.stored_factors()
+    left, right = ScaledIntegers.of(stored_left), ScaledIntegers.of(stored_right)
+    if value is None or value.shape == (1, 1):
+        core = left @ right.T
+        if value is not None:
+            core = core.scaled(Fraction(float(value[0, 0])))
+    else:
+        core = (left @ ScaledIntegers.of(value)) @ right.T
+    if term.scale != 1:
+        core = core.scaled(term.scale)
+    return ScaledIntegers(core.K + core.K.T, core.scale) if term.hermitian else core
+
+
+def _values_of(condition: MatrixCondition, values: Mapping[str, np.ndarray]) -> list[np.ndarray | None]:
+    out: list[np.ndarray | None] = []
     for term in condition.terms:
         value = None if term.variable is None else np.asarray(values[term.variable], dtype=np.float64)
         if value is not None and value.ndim == 0:
             value = value.reshape(1, 1)
-        total = total + _term_value(term, value, exact=exact)
+        out.append(value)
+    return out
+
+
+def _evaluate(condition: MatrixCondition, values: Mapping[str, np.ndarray], *, exact: bool) -> np.ndarray:
+    pairs = zip(condition.terms, _values_of(condition, values))
+    if exact:
+        parts = [_term_exact(term, value) for term, value in pairs]
+        return ScaledIntegers.sum(parts, (condition.size, condition.size)).to_fractions()
+    total = np.zeros((condition.size, condition.size))
+    for term, value in pairs:
+        total = total + _term_value(term, value)
     return total
 
 

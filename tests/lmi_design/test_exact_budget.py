@@ -218,7 +218,8 @@ def wide_symmetric(draw: st.DrawFn) -> np.ndarray:
     rank = draw(st.integers(0, n))
     small = st.integers(-4, 4)
     B = [[Fraction(draw(small)) for _ in range(rank)] for _ in range(n)]
-    lift = draw(st.sampled_from([Fraction(0), Fraction(1, 2**60), Fraction(-1, 2**60), Fraction(1, 10**6), Fraction(1)]))
+    lifts = [Fraction(0), Fraction(1, 2**60), Fraction(-1, 2**60), Fraction(1, 10**6), Fraction(1)]
+    lift = draw(st.sampled_from(lifts))
     E = [[Fraction(0)] * n for _ in range(n)]
     for i in range(n):
         for j in range(i, n):
