@@ -16,16 +16,18 @@ with every division exact, so Sylvester's criterion decides every case:
   ``k + 1`` of the failing minor.
 
 Big integers are Python ``int``; when :mod:`gmpy2` is importable its ``mpz``
-type is used inside the fraction-free elimination only, because GMP
-multiplies and divides the multi-thousand-bit minors several times faster
-(measured: 4.7x at n = 150, see ``docs/verification.md``).  Results are
-converted back to ``int`` so callers never see the difference.
+type is used inside the fraction-free elimination only, once the numbers
+pass 1024 bits, because GMP multiplies and divides the multi-thousand-bit
+minors several times faster (measured: 4.7x at n = 150, see
+``docs/verification.md``) while Python ints are faster on small ones.
+Results are converted back to ``int`` so callers never see the difference.
 
 The cost of the elimination is not bounded by ``n`` alone: the minors of
 order ``k`` have about ``k`` times the bits of the entries, so a matrix whose
 entries span ``S`` binary orders of magnitude costs about ``n³ · (n·S)^1.6``
-word operations (measured: a 128 × 128 matrix with entries from 1e-300 to
-1e300 took 12 s where the same matrix without the spread took 0.5 s).  The
+word operations (measured: the probe's forged 128 × 128 ``P`` with entries
+from 1e-300 to 1e300 took 12 s, minors of 82 000 bits; the same matrix
+without the spread 0.1 s, minors of 58 bits).  The
 elimination therefore carries a *work budget*, checked before every step:
 updating one entry whose operands have ``b`` bits is charged
 ``1 + (b/64)^1.585`` units (one unit ≈ one 64-bit word product, Karatsuba's
@@ -33,8 +35,10 @@ exponent), and a step that would take the total past the budget is not
 taken.  The answer is then undecided (``exhausted``), never a guess; the
 default budget (:data:`WORK_BUDGET`) admits every ``n <= 150`` matrix of
 full 53-bit mantissas without a spread (the documented range of the tier)
-and stops any input within about 10 s with gmpy2 (about 40 s with Python
-ints, which are 4-5 times slower on large numbers).
+and stops any input within about 10 s (the forged ``P`` above: after 1.6 s).
+The charge is a model, deterministic and independent of the machine; it
+overestimates rows of unequal sizes (each entry is charged at the largest),
+which only makes the tier stop sooner.
 
 Examples
 --------
@@ -70,9 +74,10 @@ __all__ = ["HAVE_GMPY2", "WORK_BUDGET", "LeadingMinorResult", "leading_minors_po
 HAVE_GMPY2 = _gmpy2 is not None
 
 #: Default work budget of one elimination (units of :func:`entry_cost`).  Calibrated on this
-#: project's 2-core machine: a dense 150 × 150 matrix of 53-bit entries needs 1.4e8 units
-#: (6 s with gmpy2, 28 s with Python ints); 3e8 leaves room for 2x, and the slowest unit
-#: measured (big operands with Python ints) makes 3e8 units about 40 s, with gmpy2 about 10 s.
+#: project's 2-core machine (Python 3.11, gmpy2 2.3): a dense 150 × 150 matrix of 53-bit entries,
+#: the docs' timing case, is charged 2.1e8 units and takes 5.5 s; 3e8 leaves it 40 % room.  The
+#: slowest unit measured with gmpy2 (big operands) is 3.3e-8 s, so 3e8 units stop within about
+#: 10 s; without gmpy2, ``_charge`` raises the charge of big numbers to keep about that time.
 WORK_BUDGET = 3.0e8
 
 #: Karatsuba's exponent log2(3): the cost of a product of two b-bit numbers grows like b^1.585
