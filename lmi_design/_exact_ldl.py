@@ -128,7 +128,7 @@ def exact_tier(target: Target, *, work_budget: float = WORK_BUDGET) -> TierOutco
         return TierOutcome(
             note=f"the exact LDLᵀ stopped after {k} of {target.n} leading principal minors (all positive): "
             f"its next step, on integers of {res.next_bits} bits, would take the work past the budget of "
-            f"{work_budget:.3g} units (spent {res.work:.3g}; exact_work_budget= raises it)",
+            f"{work_budget:.3g} units (spent {res.work:.3g})",
             details=extra,
         )
     if res.failed_order is None:

@@ -217,6 +217,19 @@ def exact_work_pool(total: float = 4 * WORK_BUDGET) -> Iterator[None]:
         _POOL.reset(token)
 
 
+# The Limits field a CLI flag for the budget would set.  stability.limits does not define it (yet);
+# when it does, the default budget and the message follow it without a change here.
+_BUDGET_LIMIT = "max_exact_work"
+
+
+def _work_budget(value: Any) -> float:
+    """The budget asked for, or the one in force: ``stability.limits.current().max_exact_work`` if the
+    limits define it, else :data:`lmi_design._exact_ldl.WORK_BUDGET`."""
+    if value is None:
+        value = getattr(limits.current(), _BUDGET_LIMIT, WORK_BUDGET)
+    return _check_work_budget(value)
+
+
 def _check_work_budget(value: Any, name: str = "exact_work_budget") -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or math.isnan(value) or value <= 0:
         raise SpecError(name, f"expected a number of work units > 0 (math.inf: no limit), got {value!r}")
@@ -333,15 +346,17 @@ def _prove(
         pool[0] -= float(exact.details.get("exact_work", 0.0))
     if exact.verified or exact.witness is not None:
         return decided("exact-ldl", exact, rump.details, spread_detail)
-    note = exact.note
     if pool is not None and budget < work_budget:
-        note += " — the rest of the work budget shared by this verification (exact_work_pool)"
+        note = exact.note + " — the rest of the work budget shared by this verification (exact_work_pool)"
+    else:
+        flag = limits.FLAGS.get(_BUDGET_LIMIT)
+        note = exact.note + f"; {flag + ' or ' if flag else ''}exact_work_budget= raises it"
     return undecided("exact-ldl", note, spread_detail, exact.details)
 
 
 def prove_negative_definite(
     M: np.ndarray, *, margin: float | int | Fraction = 0.0, exact_max_size: int = 150,
-    exact_work_budget: float = WORK_BUDGET,
+    exact_work_budget: float | None = None,
 ) -> DefinitenessProof:
     """Prove or refute ``M ≺ −margin·I`` (strict), rigorously.
 
@@ -356,11 +371,13 @@ def prove_negative_definite(
     exact_max_size : int, keyword-only
         Largest ``n`` for the exact tier (its cost grows like n³ big-integer
         operations on n·bits-bit numbers).
-    exact_work_budget : float, keyword-only
+    exact_work_budget : float or None, keyword-only
         Most work the exact tier may spend, in the units of
         :func:`lmi_design._exact_ldl.entry_cost` (``math.inf``: no limit).
-        The default admits every ``n <= 150`` matrix of 53-bit entries
-        without an exponent spread and stops any input within seconds.
+        ``None``: ``stability.limits.current().max_exact_work`` if the limits
+        define it, else :data:`lmi_design._exact_ldl.WORK_BUDGET` (3e8), which
+        admits every ``n <= 150`` matrix of 53-bit entries without an
+        exponent spread and stops any input within about 10 s.
         The exact tier is also skipped when the exponent spread of ``A``'s
         entries exceeds ``stability.limits.current().max_spread``.
 
@@ -406,14 +423,14 @@ def prove_negative_definite(
     A = validate_matrix(M)
     m = check_margin(margin)
     size = check_size(exact_max_size)
-    budget = _check_work_budget(exact_work_budget)
+    budget = _work_budget(exact_work_budget)
     claim = f"M ≺ −{_fmt_margin(margin)}·I" if m else "M ≺ 0"
     return _prove(A, m, size, claim, positive=False, work_budget=budget)
 
 
 def prove_positive_definite(
     M: np.ndarray, *, margin: float | int | Fraction = 0.0, exact_max_size: int = 150,
-    exact_work_budget: float = WORK_BUDGET,
+    exact_work_budget: float | None = None,
 ) -> DefinitenessProof:
     """Prove or refute ``M ≻ margin·I`` (strict), rigorously.
 
@@ -428,7 +445,7 @@ def prove_positive_definite(
         ε >= 0.
     exact_max_size : int, keyword-only
         Largest ``n`` for the exact tier.
-    exact_work_budget : float, keyword-only
+    exact_work_budget : float or None, keyword-only
         Most work the exact tier may spend (see :func:`prove_negative_definite`).
 
     Returns
@@ -448,7 +465,7 @@ def prove_positive_definite(
     A = validate_matrix(M)
     m = check_margin(margin)
     size = check_size(exact_max_size)
-    budget = _check_work_budget(exact_work_budget)
+    budget = _work_budget(exact_work_budget)
     claim = f"M ≻ {_fmt_margin(margin)}·I" if m else "M ≻ 0"
     return _prove(-A, m, size, claim, positive=True, work_budget=budget)
 

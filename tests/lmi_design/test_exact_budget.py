@@ -185,13 +185,30 @@ def test_shared_pool_bounds_a_whole_verification() -> None:
     assert prove_positive_definite(M).verdict is Verdict.VERIFIED  # outside the block: the own budget again
 
 
-@pytest.mark.parametrize("bad", [0, -1.0, float("nan"), True, "1e8", None])
+@pytest.mark.parametrize("bad", [0, -1.0, float("nan"), True, "1e8"])
 def test_bad_work_budget_is_refused(bad: object) -> None:
     with pytest.raises(SpecError, match="exact_work_budget"):
         prove_positive_definite(np.eye(2), exact_work_budget=bad)  # type: ignore[arg-type]
     with pytest.raises(SpecError, match="exact_work_pool"):
         with exact_work_pool(bad):  # type: ignore[arg-type]
             pass
+    with pytest.raises(SpecError, match="exact_work_pool"):
+        with exact_work_pool(None):  # type: ignore[arg-type]
+            pass
+
+
+def test_budget_follows_a_limit_when_the_limits_define_one(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``stability.limits`` has no budget field yet; once it has ``max_exact_work`` (and a flag), the
+    default budget and the message follow it."""
+    from types import SimpleNamespace
+
+    in_force = SimpleNamespace(max_spread=1024, max_exact_work=200.0)
+    monkeypatch.setattr(limits, "current", lambda: in_force)
+    monkeypatch.setattr(limits, "FLAGS", {**limits.FLAGS, "max_exact_work": "--max-exact-work"})
+    p = prove_positive_definite(near_singular(12))
+    assert p.verdict is Verdict.INCONCLUSIVE and "budget of 200 units" in p.message
+    assert "--max-exact-work or exact_work_budget= raises it" in p.message
+    assert prove_positive_definite(near_singular(12), exact_work_budget=math.inf).verdict is Verdict.VERIFIED
 
 
 def test_default_budget_admits_the_documented_range() -> None:
