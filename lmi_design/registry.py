@@ -65,6 +65,11 @@ class DesignEntry:
     example: str
     scenario: str | None = None
     examples: dict[str, str] = field(default_factory=dict)
+    #: ``restate(certificate, spec) -> Certificate``: the certificate's decision kept, every other
+    #: section derived for ``spec`` (not verified) — what a design-once campaign needs for each point.
+    #: ``None`` for a design whose certificate is a function of its problem alone (closed forms):
+    #: such a point is designed again.
+    restate: Callable[[Any, Any], Any] | None = None
     #: Transitional (issue 19): True once the design's rebuild re-derives every key of its
     #: certificate, so that :func:`lmi_design.verify.unchecked_keys` applies. Removed when all are.
     closed: bool = False

@@ -126,22 +126,38 @@ def _worker() -> str:
 
 
 def rebase(certificate: Any, design: str, config: Mapping[str, Any]) -> Any:
-    """``certificate`` (the base design's) with the problem of ``config``: same gains, digest recomputed.
+    """The base design's certificate restated for the problem of ``config``, or ``None`` if infeasible there.
 
-    Nothing here says the gains suit the new problem: the caller must verify the result.
+    A certificate is closed (every section is re-derived from its problem and decision), so the
+    problem cannot simply be swapped: a design with decision variables restates its sections for
+    the new problem around the same decision (``DesignEntry.restate``); a closed-form design, whose
+    certificate is a function of its problem, is designed again, and its gains must be the base's.
+    Nothing here says the kept decision suits the new problem: the caller must verify the result.
 
     Raises
     ------
     SpecError
-        A design whose certificate's problem is not its spec's ``to_dict()`` (design once does not apply).
+        The point's gains differ from the base's (the campaign varies what the gains depend on), or
+        the design's problem is not its spec's ``to_dict()`` (design once does not apply).
     """
-    from lmi_design.pipeline import spec_from_config
+    from lmi_design.designs._common import same_json
+    from lmi_design.pipeline import design_config, spec_from_config
+    from lmi_design.registry import get_design
 
-    problem = spec_from_config(design, config).to_dict()
-    if set(problem) != set(certificate.problem):
+    entry = get_design(design)
+    if entry.restate is None:
+        outcome = design_config(design, config)
+        if outcome.certificate is None:
+            return None
+        if not same_json(outcome.certificate.gains, certificate.gains):
+            raise SpecError("campaign.design_once", f"{design}: this point's gains differ from the base design's, so "
+                                                    "the campaign varies what the gains depend on (design_once = false)")
+        return outcome.certificate
+    spec = spec_from_config(design, config)
+    if set(spec.to_dict()) != set(certificate.problem):
         raise SpecError("campaign.design_once", f"{design}'s certificate problem is not its config's spec "
-                                                f"(keys {sorted(certificate.problem)} vs {sorted(problem)})")
-    return certificate.replace(problem=problem, verification={})
+                                                f"(keys {sorted(certificate.problem)} vs {sorted(spec.to_dict())})")
+    return entry.restate(certificate, spec)
 
 
 def _simulator(point: CampaignPoint) -> Any:
@@ -195,6 +211,10 @@ class _Point:
         point, started = self.point, time.perf_counter()
         if base_certificate is not None:
             certificate = rebase(base_certificate, point.design, point.config)
+            if certificate is None:
+                self.timings["design_s"] = time.perf_counter() - started
+                self.settle("infeasible", "the point's conditions fail (designed again: a closed-form design)")
+                return
         else:
             outcome = design_config(point.design, point.config, solver=point.solver)
             if outcome.certificate is None:

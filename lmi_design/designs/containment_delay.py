@@ -676,5 +676,6 @@ DESIGN = DesignEntry(
     example="containment_delay_zhou2025.toml",
     scenario="sims.containment_delay",
     examples={"zhou2025": "containment_delay_zhou2025.toml", "oscillator": "containment_delay_oscillator.toml"},
+    restate=lambda certificate, spec: draft_certificate(spec, certificate.decision, certificate.solver),
     closed=True,
 )

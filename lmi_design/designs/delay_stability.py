@@ -473,6 +473,7 @@ DESIGN = DesignEntry(
     rebuild=rebuild,
     example="delay_stability.toml",
     scenario="sims.delay_stability",
+    restate=lambda certificate, spec: draft_certificate(spec, certificate.decision, certificate.solver),
     closed=True,
 )
 
