@@ -70,9 +70,6 @@ class DesignEntry:
     #: ``None`` for a design whose certificate is a function of its problem alone (closed forms):
     #: such a point is designed again.
     restate: Callable[[Any, Any], Any] | None = None
-    #: Transitional (issue 19): True once the design's rebuild re-derives every key of its
-    #: certificate, so that :func:`lmi_design.verify.unchecked_keys` applies. Removed when all are.
-    closed: bool = False
 
 
 def design_names() -> tuple[str, ...]:

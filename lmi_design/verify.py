@@ -227,7 +227,7 @@ def verify(certificate: Certificate, *, exact_max_size: int = 150) -> Verificati
     false_claims = [c["name"] for c in claims if not c["holds"]]
     refuted = [r.name for r in results if r.verdict is Verdict.REFUTED]
     open_ = [r.name for r in results if r.verdict is Verdict.INCONCLUSIVE]
-    unchecked = unchecked_keys(certificate, rebuilt, results) if entry.closed else []
+    unchecked = unchecked_keys(certificate, rebuilt, results)
     if refuted or false_claims or unchecked:
         parts = []
         if unchecked:

@@ -98,5 +98,4 @@ DESIGN = DesignEntry(
     rebuild=rebuild,
     example="attitude_selftriggered.toml",
     scenario="sims.wu2025_certificate",
-    closed=True,
 )

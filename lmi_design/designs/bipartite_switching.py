@@ -305,5 +305,4 @@ DESIGN = DesignEntry(
     rebuild=rebuild,
     example="bipartite_switching_kang2025.toml",
     scenario="sims.bipartite_certificate",
-    closed=True,
 )

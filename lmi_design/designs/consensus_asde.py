@@ -227,5 +227,4 @@ DESIGN = DesignEntry(
     scenario="sims.xiong2025_certificate",
     examples={"1a": "consensus_asde_1a.toml", "1b": "consensus_asde_1b.toml", "2a": "consensus_asde_2a.toml",
               "2b": "consensus_asde_2b.toml"},
-    closed=True,
 )

@@ -677,5 +677,4 @@ DESIGN = DesignEntry(
     scenario="sims.containment_delay",
     examples={"zhou2025": "containment_delay_zhou2025.toml", "oscillator": "containment_delay_oscillator.toml"},
     restate=lambda certificate, spec: draft_certificate(spec, certificate.decision, certificate.solver),
-    closed=True,
 )

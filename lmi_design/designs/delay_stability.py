@@ -474,6 +474,5 @@ DESIGN = DesignEntry(
     example="delay_stability.toml",
     scenario="sims.delay_stability",
     restate=lambda certificate, spec: draft_certificate(spec, certificate.decision, certificate.solver),
-    closed=True,
 )
 

@@ -104,5 +104,4 @@ DESIGN = DesignEntry(
     scenario="sims.li2025_certificate",
     examples={"circle": "formation_uav_ugv.toml", "straight-line": "formation_uav_ugv_straight_line.toml",
               "table1-order": "formation_uav_ugv_table1_order.toml"},
-    closed=True,
 )
