@@ -114,7 +114,10 @@ def exact_tier(target: Target, *, work_budget: float = WORK_BUDGET) -> TierOutco
     """
     K, s = target.integer_form()
     res = leading_minors_positive(K, work_budget=work_budget)
-    ratios = [rat.nearest(s * Fraction(r)) if math.isfinite(r) else r for r in res.pivot_ratios]
+    # The pivots of A are s·minor_k/minor_{k-1}, rounded from the exact quotient (CPython divides big
+    # ints correctly rounded): the float ratio of K's minors overflows long before A's pivot does
+    # (the probe's forged P: -inf for -9.33e+164).
+    ratios = [_ratio(s.numerator * m, s.denominator * q) for m, q in zip(res.minors, (1,) + res.minors[:-1])]
     extra: dict[str, DetailValue] = {
         "min_ldl_pivot": min(ratios),
         "max_minor_bits": res.max_bits,
@@ -145,11 +148,8 @@ def exact_tier(target: Target, *, work_budget: float = WORK_BUDGET) -> TierOutco
     if res.witness is None or target.form_int(np.array(res.witness, dtype=object)) > 0:
         raise ArithmeticError("exact witness failed its own check (internal error)")
     fw = _float_witness_from_int(target, res.witness)
-    assert res.failed_pivot is not None
-    # The pivot of A is s·minor_k/minor_{k-1}: printed from the exact rational, since its float
-    # rounding overflows (-inf) or underflows (-0) for the wide-ranged matrices that end up here.
-    minor, previous = res.failed_pivot
-    pivot = s * Fraction(int(minor), int(previous))
+    # Printed from the exact rational: its float rounding may still overflow (-inf) or underflow (-0).
+    pivot = s * Fraction(res.minors[k - 1], res.minors[k - 2] if k > 1 else 1)
     return TierOutcome(
         witness=fw if fw is not None else k,
         why=f"the leading principal minor of A of order {k} is <= 0 in exact "
@@ -204,9 +204,9 @@ class LeadingMinorResult:
     next_bits : int
         When ``exhausted``: bit length of the largest integer the step not
         taken would have multiplied; else 0.
-    failed_pivot : tuple of int or None
-        For a failure at order ``k + 1``: ``(minor_{k+1}, minor_k)``, whose
-        quotient is the failing LDLᵀ pivot of ``K``, exactly.
+    minors : tuple of int
+        The leading principal minors of ``K`` met, exactly (``pivot_ratios``
+        are their quotients, rounded).
     """
 
     failed_order: int | None
@@ -217,7 +217,7 @@ class LeadingMinorResult:
     exhausted: bool = False
     work: float = 0.0
     next_bits: int = 0
-    failed_pivot: tuple[int, int] | None = None
+    minors: tuple[int, ...] = ()
 
 
 def _ratio(p: int, q: int) -> float:
@@ -306,13 +306,14 @@ def leading_minors_positive(
     row_bits = [max(map(_bits, S[i, i:])) for i in range(n)]
     prev: Any = 1
     ratios: list[float] = []
+    minors: list[int] = []
     max_bits = 0
     work = 0.0
 
     def result(failed: int | None, **more: Any) -> LeadingMinorResult:
         backend = "gmpy2" if on_mpz else "python-int"
         return LeadingMinorResult(failed, tuple(ratios), more.pop("witness", None), max_bits, backend,
-                                  work=work, **more)
+                                  work=work, minors=tuple(minors), **more)
 
     for k in range(n):
         bits = max(row_bits[k:])
@@ -323,8 +324,9 @@ def leading_minors_positive(
         p = S[k, k]
         max_bits = max(max_bits, int(p).bit_length())
         ratios.append(_ratio(p, prev))
+        minors.append(int(p))
         if p <= 0:
-            return result(k + 1, witness=_witness(S, k), failed_pivot=(int(p), int(prev)))
+            return result(k + 1, witness=_witness(S, k))
         updates = (n - k - 1) * (n - k) // 2
         if updates:
             cost = updates * _charge(bits, python_int=not on_mpz)

@@ -284,6 +284,18 @@ def test_refutation_prints_an_overflowing_pivot_exactly() -> None:
     assert_sound(M, p, positive=True)
 
 
+def test_pivots_of_A_are_reported_where_the_ratios_of_K_overflow() -> None:
+    """A subnormal entry makes the integer form's scale 2^-1074: the failing pivot of K is -2^1024 (the
+    probe's "pivot ≈ -inf"), the pivot of A is -2^-50, and that is what is printed."""
+    A = np.array([[2.0**-1074, 0.0, 0.0], [0.0, 4.0, 4.0], [0.0, 4.0, 4.0 - 2.0**-50]])
+    with limits.using(max_spread=2000):  # the spread is 1076 bits
+        p = prove_positive_definite(A)
+    assert p.verdict is Verdict.REFUTED and p.tier == "exact-ldl", p.message
+    assert "order 3" in p.message and "(pivot ≈ -8.88e-16)" in p.message
+    assert p.details_map["min_ldl_pivot"] == -(2.0**-50)
+    assert_sound(A, p, positive=True)
+
+
 def test_refutation_prints_a_zero_pivot_as_zero() -> None:
     p = prove_positive_definite(np.array([[1.0, 2.0], [2.0, 4.0]]))
     assert p.verdict is Verdict.REFUTED and "(pivot = 0)" in p.message
