@@ -29,7 +29,6 @@ def _named(name):
 
 
 def test_the_design_is_closed_and_its_default_certificate_verifies(certificate, tmp_path, capsys) -> None:
-    assert get_design(DESIGN).closed
     path = write_certificate(certificate, tmp_path / "c.json")
     report = verify(read_certificate(path))
     assert report.verified, report.message

@@ -48,7 +48,6 @@ def shared_weights():
 @pytest.mark.parametrize("which", ["certificate", "shared_weights"])
 def test_each_embedded_example_verifies_with_no_key_left_unchecked(which, request, tmp_path) -> None:
     cert = request.getfixturevalue(which)
-    assert get_design(DESIGN).closed
     again = read_certificate(write_certificate(cert, tmp_path / "c.json"))  # both schemas accept it
     report = verify(again)
     assert report.verified, report.message

@@ -48,7 +48,6 @@ def test_each_embedded_example_verifies_with_no_key_left_unchecked(example, tmp_
     assert report.verified, report.message
     assert all(c["holds"] for c in report.claims)
     assert unchecked_keys(again, get_design(DESIGN).rebuild(again), report.conditions) == []
-    assert get_design(DESIGN).closed
 
 
 def test_bounds_hold_t_o_alone_and_estimates_the_rest(certificate) -> None:

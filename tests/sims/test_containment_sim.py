@@ -361,7 +361,8 @@ def test_default_step():
 def test_scenario_validation_names_the_field(overrides, error, field):
     with pytest.raises(error) as info:
         small_scenario(**overrides)
-    assert info.value.field == field
+    # the strict reader names the row or entry inside the field (gains.G1[0]: expected 2 numbers, got 3)
+    assert info.value.field == field or info.value.field.startswith(field + "[")
 
 
 def test_default_uncertainty_needs_p_2():
