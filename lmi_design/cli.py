@@ -70,6 +70,7 @@ _LIMIT_HELP = {
     "max_digits": ("N", "most decimal digits of an integer"),
     "max_magnitude": ("X", "largest absolute value of a number"),
     "max_spread": ("N", "widest binary exponent spread of the numbers an exact verification gets"),
+    "max_exact_work": ("UNITS", "work budget of one exact rational proof (a verification shares 4)"),
 }
 
 #: The limits that bound how much memory a command can ask for, named when it ran out anyway.

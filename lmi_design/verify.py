@@ -29,12 +29,14 @@ from lmi_design.certificate import Certificate, compute_digest
 from lmi_design.conditions import evaluate_enclosure, evaluate_exact
 from lmi_design.definiteness import (
     Verdict,
+    exact_work_pool,
     prove_negative_definite,
     prove_negative_definite_enclosure,
     prove_positive_definite,
     prove_positive_definite_enclosure,
 )
 from lmi_design.registry import Rebuilt, get_design
+from stability import limits
 from stability.errors import LimitError, SpecError
 
 __all__ = ["ConditionResult", "VerificationReport", "verify", "unchecked_keys", "condition_check"]
@@ -205,6 +207,14 @@ def verify(certificate: Certificate, *, exact_max_size: int = 150) -> Verificati
         {"name": c.name, "stored": c.stored, "recomputed": c.recomputed, "holds": c.holds, "meaning": c.meaning}
         for c in rebuilt.claims
     )
+    with exact_work_pool(4 * limits.current().max_exact_work):
+        results = _prove_all(rebuilt, exact_max_size)
+    return _report(certificate, rebuilt, claims, results)
+
+
+def _prove_all(rebuilt: Rebuilt, exact_max_size: int) -> list[ConditionResult]:
+    # one budget for the exact tier of all conditions: a certificate of many conditions cannot add
+    # up many budgets (each proof is also bounded on its own)
     results = []
     for condition in rebuilt.conditions.conditions:
         negative = condition.sense == "negative"
@@ -224,6 +234,11 @@ def verify(certificate: Certificate, *, exact_max_size: int = 150) -> Verificati
                 condition.meaning,
             )
         )
+    return results
+
+
+def _report(certificate: Certificate, rebuilt: Rebuilt, claims: tuple[dict, ...],
+            results: list[ConditionResult]) -> VerificationReport:
     false_claims = [c["name"] for c in claims if not c["holds"]]
     refuted = [r.name for r in results if r.verdict is Verdict.REFUTED]
     open_ = [r.name for r in results if r.verdict is Verdict.INCONCLUSIVE]

@@ -61,6 +61,11 @@ class Limits:
         Widest binary exponent spread (``log2`` of the largest over the smallest nonzero magnitude)
         of the numbers that reach the exact rational tier of verification; past it, that tier answers
         INCONCLUSIVE instead of running for minutes.
+    max_exact_work : int
+        Work budget of one exact LDLᵀ proof, in the deterministic units of
+        :func:`lmi_design._exact_ldl.entry_cost` (the default admits every dense 150-row matrix of
+        53-bit entries and stops any input within about 10 s); a verification shares four budgets
+        among its conditions. Past it the proof is INCONCLUSIVE.
 
     Examples
     --------
@@ -82,6 +87,7 @@ class Limits:
     max_digits: int = 30
     max_magnitude: float = 1e100
     max_spread: int = 1024
+    max_exact_work: int = 300_000_000
 
     def __post_init__(self) -> None:
         for item in fields(self):
@@ -108,6 +114,7 @@ FLAGS: Mapping[str, str] = {
     "max_digits": "--max-digits",
     "max_magnitude": "--max-magnitude",
     "max_spread": "--max-spread",
+    "max_exact_work": "--max-exact-work",
 }
 
 _CURRENT: ContextVar[Limits] = ContextVar("netcontrol_limits", default=DEFAULT_LIMITS)
