@@ -22,6 +22,7 @@ from typing import Literal, Mapping
 import numpy as np
 
 from lmi_design._exact import ScaledIntegers, as_rational, to_float
+from stability._checks import real_array
 
 __all__ = [
     "Variable", "Term", "MatrixCondition", "ConditionSet", "evaluate_exact", "evaluate_float", "evaluate_enclosure",
@@ -297,14 +298,27 @@ class ConditionSet:
         raise KeyError(name)
 
     def check_values(self, values: Mapping[str, object]) -> dict[str, np.ndarray]:
-        """Validate a complete assignment of the variables (shape, finiteness, symmetry)."""
+        """Validate a complete assignment of the variables (shape, finiteness, symmetry).
+
+        Stored values (numbers, lists of rows) are read strictly: a boolean or a string is refused,
+        not coerced by numpy, naming ``decision.<name>[i][j]``.
+        """
         missing = [v.name for v in self.variables if v.name not in values]
         if missing:
             raise ValueError(f"decision variables missing: {missing}")
         extra = sorted(set(values) - {v.name for v in self.variables})
         if extra:
             raise ValueError(f"unknown decision variables: {extra}")
-        return {v.name: v.check_value(np.asarray(values[v.name], dtype=np.float64)) for v in self.variables}
+        return {v.name: v.check_value(_strict_value(values[v.name], v.name)) for v in self.variables}
+
+
+def _strict_value(value: object, name: str) -> np.ndarray:
+    """A decision value as float64, refusing what numpy would coerce (``true``, ``"0.5"``, ``null``)."""
+    if isinstance(value, np.ndarray) and value.dtype.kind in "fiu":
+        return np.asarray(value, dtype=np.float64)
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return np.asarray(float(value))
+    return real_array(value, f"decision.{name}", (None, None))
 
 
 def _term_value(term: Term, value: np.ndarray | None) -> np.ndarray:

@@ -108,3 +108,12 @@ def test_check_values_names_missing_and_extra() -> None:
     values["Q"] = np.eye(2)
     with pytest.raises(ValueError, match="unknown decision variables"):
         conditions.check_values(values)
+
+
+@pytest.mark.parametrize("bad", [True, "0.5", None, [[1.0, "0"]], [[False]]])
+def test_check_values_refuses_what_numpy_would_coerce(bad) -> None:
+    # a certificate built past the schema must not have "0.5" or true read as numbers
+    conditions = ConditionSet((Variable("x", 1, 1, "scalar"),), ())
+    with pytest.raises(ValueError, match="decision.x"):
+        conditions.check_values({"x": bad})
+    assert conditions.check_values({"x": 0.5})["x"].tolist() == [[0.5]]
