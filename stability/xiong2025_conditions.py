@@ -256,12 +256,15 @@ def check_xiong2025_conditions(network: Network, params: Xiong2025Parameters, *,
 
 
 def theorem1_observer_gains(network: Network, params: Xiong2025Parameters, *, leader: LeaderBounds,
-                            margin: float = 1.1) -> Xiong2025Parameters:
+                            margin: float = 1.1, lambda_min: float | None = None) -> Xiong2025Parameters:
     """``params`` with ``c_n`` and ``γ_k`` raised, where needed, to ``margin`` times Theorem 1's minimum.
 
     ``c_n ← max(c_n, margin·ḡ_0n ū_0)`` and ``γ_k ← max(γ_k, margin·(max‖∇f_0k‖ +
-    max‖∇g_0k‖ max|x_0,k+1|)/λmin(L+B))`` (``k = n``: the ``f`` term only); every other gain is kept.
-    With ``margin ≥ 1`` the ``observer_c_n`` and ``observer_gamma_k`` conditions of
+    max‖∇g_0k‖ max|x_0,k+1|)/λ)`` (``k = n``: the ``f`` term only); every other gain is kept.
+    ``λ`` is ``lambda_min`` when given — a lower bound of ``λmin(L+B)``, which only raises ``γ_k``
+    (a certificate passes the one it states, so that its gains are IEEE arithmetic of stated numbers,
+    the same on every platform) — else the float64 ``λmin(L+B)`` of ``eigvalsh``.  With
+    ``margin ≥ 1`` the ``observer_c_n`` and ``observer_gamma_k`` conditions of
     :func:`check_xiong2025_conditions` then hold.
 
     Examples
@@ -280,7 +283,8 @@ def theorem1_observer_gains(network: Network, params: Xiong2025Parameters, *, le
     if not isinstance(leader, LeaderBounds) or leader.n != params.n:
         raise DimensionError("leader", f"expected LeaderBounds of order n = {params.n}")
     margin = finite_number(margin, "margin", low=1.0, low_open=False)
-    lam, n = leader_gain_lambda_min(network), params.n
+    lam = leader_gain_lambda_min(network) if lambda_min is None else finite_number(lambda_min, "lambda_min", low=0.0)
+    n = params.n
     need = [leader.f_lipschitz[k] + (leader.g_lipschitz[k] * leader.next_state_bound[k] if k < n - 1 else 0.0)
             for k in range(n)]
     gamma = tuple(max(g, margin * v / lam) for g, v in zip(params.gamma, need))

@@ -1,18 +1,23 @@
 """Pieces shared by the design modules: config-key checks, the largest-accepted-value search, the
-comparisons of stored and recomputed values, and the upward rounding of stated bounds."""
+comparisons of stored and recomputed values, the upward rounding of stated bounds, and the directed
+rounding of a float64 value whose last bits depend on the platform."""
 
 from __future__ import annotations
 
 import math
-from decimal import ROUND_CEILING, Decimal, localcontext
+from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal, localcontext
 from fractions import Fraction
 from typing import Any, Callable, Mapping, TypeVar
+
+import numpy as np
+from numpy.typing import ArrayLike
 
 from stability._checks import finite_number, prefixed
 from stability.errors import SpecError
 
 __all__ = ["check_keys", "largest_accepted", "prefixed", "matches", "is_number", "MATCH_TOLERANCE", "fixed_grid",
-           "STEP_TOLERANCE", "same_json", "section_claims", "round_up", "BOUND_DIGITS"]
+           "STEP_TOLERANCE", "same_json", "section_claims", "round_up", "BOUND_DIGITS", "round_directed", "EIGENVALUE_PAD",
+           "lambda_min_floor"]
 
 T = TypeVar("T")
 
@@ -163,6 +168,63 @@ def round_up(value: Fraction, digits: int = BOUND_DIGITS, *, root: bool = False)
     while below(out):  # the 60-digit sqrt or the conversion to float fell short: step up to the next float
         out = math.nextafter(out, math.inf)
     return out
+
+
+def round_directed(value: float, up: bool, *, digits: int, pad: float, scale: float | None = None) -> float:
+    """A float64 ``value`` as a certificate states it: moved by ``pad·scale`` to its safe side, then
+    rounded to ``digits`` significant digits in the same direction (``up``: never below ``value``).
+
+    ``scale`` is ``|value|`` unless given (an eigenvalue's error scales with the largest one).  Why:
+    a value computed through LAPACK or libm (eigenvalues, powers, logarithms) may differ in its last
+    bits on another platform (MKL, OpenBLAS, Accelerate; another libm), and verify compares the stated
+    number exactly with its own recomputation.  The pad exceeds that error, so the stated number is on
+    the safe side of the exact one on every platform; the rounding is far coarser than the error, so
+    every platform states the same float, unless the value lies within the error (a few ulps) of a
+    multiple of the last digit — a chance of about error/unit per number (1e-15/1e-6 = 1e-9 for six
+    digits), and then verify refutes, the safe side.
+
+    Examples
+    --------
+    >>> round_directed(18.77518978, True, digits=6, pad=1e-9), round_directed(1.00396087, False, digits=6, pad=1e-9)
+    (18.7752, 1.00396)
+    >>> round_directed(2.0, True, digits=6, pad=1e-9), round_directed(0.0, False, digits=6, pad=1e-9)
+    (2.00001, 0.0)
+    """
+    shift = pad * (abs(value) if scale is None else abs(scale))
+    padded = value + shift if up else value - shift
+    if padded == 0:
+        return 0.0
+    d = Decimal(repr(padded))
+    quantum = Decimal(1).scaleb(d.adjusted() - (digits - 1))
+    return float(d.quantize(quantum, rounding=ROUND_CEILING if up else ROUND_FLOOR))
+
+
+#: Relative pad (to ``max|λ|``) of a stated smallest eigenvalue of a symmetric matrix (:func:`lambda_min_floor`).
+EIGENVALUE_PAD = 1e-9
+
+
+def lambda_min_floor(eigenvalues: ArrayLike, digits: int = BOUND_DIGITS) -> float:
+    """A lower bound of ``λmin`` of a symmetric matrix from its float64 eigenvalues (``eigvalsh``, ascending),
+    the same float on every platform: ``λ_1 − 1e-9·max|λ|``, then :func:`round_directed` down.
+
+    LAPACK's symmetric eigensolvers are backward stable: each computed eigenvalue is within
+    ``c·n·eps·‖A‖₂`` of the exact one, whatever the library, so two platforms differ by that much
+    relative to ``λmax``, not to ``λmin`` (which may be far smaller: the relative difference in
+    ``λmin`` itself reached 1.4e-11 over random graphs).  Measured: numpy's ``eigvalsh`` within
+    0.8 ulp of ``λmax`` of the exact ``λmin`` (mpmath, 50 digits) for the xiong2025 and li2025
+    graphs, within ``0.5·n·eps·λmax`` over random weighted graphs of 3–200 nodes, and LAPACK's
+    drivers ev, evd, evr, evx within ``0.04·n·eps·λmax`` of each other.  The pad
+    ``1e-9·λmax`` exceeds ``n·eps·λmax`` for ``n`` up to 4·10⁶, and six digits are ~10⁷ times
+    coarser than the platform differences.
+
+    Examples
+    --------
+    >>> lambda_min_floor([0.1338017374909777, 4.655442381549831])
+    0.133801
+    """
+    lam = np.asarray(eigenvalues, dtype=float)
+    top = float(np.max(np.abs(lam)))
+    return round_directed(float(lam[0]) - EIGENVALUE_PAD * top, False, digits=digits, pad=EIGENVALUE_PAD)
 
 
 #: ``t_end/dt`` must be an integer to this (float division of decimal inputs).

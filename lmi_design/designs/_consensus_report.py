@@ -194,9 +194,11 @@ def certificate_assumptions(analysis: ConsensusAnalysis) -> list:
                       "σ ≥ 0 (printed = 0), the companion matrices A1, A2"},
         {"name": "float64 closed forms",
          "statement": "no matrix conditions and no solver: the conditions are evaluated in float64 and every "
-                      "stated bound (T_o, epsilon, lambda_min) is its float64 value padded by 1e-9 and rounded to "
-                      "6 significant digits on the safe side (rates down, times up); the estimates are float64 "
-                      "values"},
+                      "stated bound (T_o, epsilon, lambda_min) is its float64 value padded by 1e-9 (lambda_min: "
+                      "by 1e-9·λmax(L + B)) and rounded to 6 significant digits on the safe side (rates down, "
+                      "times up); the raised observer gains divide by the stated lambda_min (γ_k = margin·need_k/"
+                      "lambda_min, rounded up by it), so no gain depends on the platform's eigensolver; the "
+                      "estimates are float64 values"},
     ]
 
 

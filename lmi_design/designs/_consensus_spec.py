@@ -20,7 +20,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from lmi_design.designs._common import check_keys, prefixed
+from lmi_design.designs._common import EIGENVALUE_PAD, check_keys, lambda_min_floor, prefixed
 from stability._checks import finite_number, grid_steps, real_array
 from stability.errors import DimensionError, GraphError, SpecError
 from stability.limits import check_size
@@ -38,7 +38,7 @@ from stability.xiong2025_example import (
 
 
 __all__ = ["ConsensusAsdeSpec", "ConsensusSimulation", "OBSERVER_GAINS", "parameters_to_dict",
-           "parameters_from_dict", "gains_from_parameters", "parameters_from_gains"]
+           "parameters_from_dict", "gains_from_parameters", "parameters_from_gains", "stated_lambda_min"]
 
 #: ``theorem1``: raise ``c_n``, ``γ_k`` to ``margin`` × Theorem 1's minimum; ``as-given``: keep them.
 OBSERVER_GAINS = ("theorem1", "as-given")
@@ -61,6 +61,33 @@ def _tuples(array: np.ndarray) -> tuple:
 
 def _lists(value: Any) -> Any:
     return [_lists(v) for v in value] if isinstance(value, tuple) else value
+
+
+def stated_lambda_min(network: Network) -> float:
+    """``λmin(L + B)`` as the certificate states it (``bounds.lambda_min``): a lower bound, the same float
+    on every platform — the float64 ``eigvalsh`` value less ``1e-9·λmax(L + B)``, rounded down to six
+    significant digits (:func:`~lmi_design.designs._common.lambda_min_floor`).
+
+    The design rule divides by it (``γ_k = margin·need_k/λ``), so the gains are IEEE arithmetic of
+    stated numbers, and a last bit that another LAPACK computes differently changes none of them.
+
+    Raises
+    ------
+    SpecError
+        ``graph``: the bound is not positive (``λmin`` below its float64 error, ``1e-9·λmax``).
+
+    Examples
+    --------
+    >>> stated_lambda_min(XIONG2025_NETWORK)
+    0.133801
+    """
+    eigenvalues = np.linalg.eigvalsh(leader_gain_matrix(network))
+    floor = lambda_min_floor(eigenvalues)
+    if not floor > 0:
+        raise SpecError("graph", f"expected λmin(L + B) resolved by float64, got λmin = {eigenvalues[0]:.3g} within "
+                                 f"its error bound {EIGENVALUE_PAD:g}·λmax = {EIGENVALUE_PAD * eigenvalues[-1]:.3g} "
+                                 "of 0 (no positive lower bound to divide the observer gains by)")
+    return floor
 
 
 # ---------------------------------------------------------------------------
@@ -408,8 +435,13 @@ class ConsensusAsdeSpec:
     def designed_parameters(self, leader: LeaderBounds | None = None) -> Xiong2025Parameters:
         """The parameters the certificate states: ``theorem1`` raises ``c_n``, ``γ_k`` to ``margin`` ×
         Theorem 1's minimum where needed (:func:`~stability.xiong2025_conditions.theorem1_observer_gains`);
-        ``as-given`` keeps :attr:`parameters`."""
+        ``as-given`` keeps :attr:`parameters`.
+
+        Theorem 1's minimum is taken with the stated ``λmin(L + B)`` (:func:`stated_lambda_min`, rounded
+        down), so each raised ``γ_k = margin·need_k/λ`` is rounded *up*, the safe side of
+        ``γ_k λmin(L + B) ≥ need_k``, and every platform computes the same float (``need_k`` and
+        ``c_n = margin·ḡ_0n ū_0`` are IEEE arithmetic of the arm's constants, no LAPACK or libm)."""
         if self.observer_gains == "as-given":
             return self.parameters
         return theorem1_observer_gains(self.network, self.parameters, leader=leader or self.leader_bounds(),
-                                       margin=self.margin)
+                                       margin=self.margin, lambda_min=stated_lambda_min(self.network))

@@ -7,8 +7,10 @@ float64.
 **bounds** — what is proved (given the assumptions, one of which names the cited result ``T_o``
 rests on), each stated to :data:`DIGITS` significant digits on the safe side after a relative pad
 of 1e-9 (far above the float64 error of these few operations; for ``lambda_min`` the pad is
-relative to ``λmax(L + B)``, the scale of ``eigvalsh``'s error) — rates rounded down, times up:
-``lambda_min ≤ λmin(L + B)``;
+relative to ``λmax(L + B)``, the scale of ``eigvalsh``'s error,
+:func:`~lmi_design.designs._common.lambda_min_floor`) — rates rounded down, times up:
+``lambda_min ≤ λmin(L + B)`` (:func:`~lmi_design.designs._consensus_spec.stated_lambda_min`, which
+the design rule also divides by);
 ``epsilon ≤ ε = min_k min(α_k(2λ)^(1−1/(2μ)), β_k N^(−1/(2μ))(2λ)^(1+1/(2μ)))`` (Theorem 1);
 ``T_o ≥ nμπ/ε``.
 
@@ -23,9 +25,13 @@ There are no matrix conditions (the ``ConditionSet`` is empty) and no decision v
 (:func:`lmi_design.designs.consensus_asde.analyse`) and recomputes every section the design writes
 (:func:`~lmi_design.designs._consensus_report.certificate_sections`).  Comparison rules
 (:mod:`lmi_design.designs._closed_form`): ``problem``, ``assumptions``, ``gains`` and ``bounds``
-exactly, as JSON, types included (a bound one ulp off is refuted; the gains are the design rule
-applied to ``problem``, whose ``λmin(L + B)`` comes from ``eigvalsh``, so another platform's last
-bit would refute — the safe side); ``estimates`` and the ``checks`` records (every condition at the
+exactly, as JSON, types included (a bound one ulp off is refuted).  Nothing compared exactly
+depends on the platform's last bits: the gains are the design rule applied to ``problem`` with the
+*stated* ``lambda_min`` (six digits, rounded down after the pad), i.e. IEEE arithmetic of stated
+numbers, and each bound is a float64 value rounded far coarser than any platform's error (a
+platform states another float only when the value lies within a few ulps of a multiple of the
+sixth digit, a chance of about 1e-9 per bound; verify then refutes, the safe side); ``estimates``
+and the ``checks`` records (every condition at the
 designed gains, the given parameters' failures, the changed gains, Theorem 2's formula, the
 guarantee) whole, floats to 1e-9 relative (float recomputations of the same formulas, Lyapunov
 solves and eigenvalues among them), strings and verdicts exactly.
@@ -33,7 +39,6 @@ solves and eigenvalues among them), strings and verdicts exactly.
 
 from __future__ import annotations
 
-from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
 from typing import Mapping
 
 import numpy as np
@@ -41,7 +46,8 @@ import numpy as np
 from lmi_design.certificate import Certificate
 from lmi_design.conditions import ConditionSet
 from lmi_design.designs._closed_form import sections_claims
-from lmi_design.designs._consensus_spec import ConsensusAsdeSpec
+from lmi_design.designs._common import round_directed
+from lmi_design.designs._consensus_spec import ConsensusAsdeSpec, stated_lambda_min
 from lmi_design.registry import Claim, Rebuilt
 from stability.network import Network
 from stability.settling import xiong2025_observer_rate, xiong2025_observer_time, xiong2025_tracking_time
@@ -52,7 +58,7 @@ __all__ = ["BOUND_KEYS", "STATED", "ESTIMATE_KEYS", "ESTIMATE_REASONS", "DIGITS"
 
 #: Significant digits of the stated bounds.
 DIGITS = 6
-_PAD = 1e-9
+_PAD = 1e-9  # relative, epsilon and T_o: a few float64 operations and pow, errors ~1e-15
 #: The stated bounds and the direction in which each is rounded (the safe side).
 STATED: Mapping[str, str] = {"T_o": "up", "epsilon": "down", "lambda_min": "down"}
 BOUND_KEYS = tuple(STATED)
@@ -79,29 +85,25 @@ ESTIMATE_KEYS = tuple(ESTIMATE_REASONS)
 
 
 def _directed(value: float, up: bool) -> float:
-    """``value`` padded by 1e-9 (relative) and rounded to :data:`DIGITS` significant digits, up or down.
+    """``value`` padded by 1e-9 (relative) and rounded to :data:`DIGITS` significant digits, up or down
+    (:func:`~lmi_design.designs._common.round_directed`).
 
     Examples
     --------
     >>> _directed(18.77518978, True), _directed(1.00396087, False)
     (18.7752, 1.00396)
     """
-    padded = value + (_PAD * abs(value) if up else -_PAD * abs(value))
-    if padded == 0:
-        return 0.0
-    d = Decimal(repr(padded))
-    quantum = Decimal(1).scaleb(d.adjusted() - (DIGITS - 1))
-    return float(d.quantize(quantum, rounding=ROUND_CEILING if up else ROUND_FLOOR))
+    return round_directed(value, up, digits=DIGITS, pad=_PAD)
 
 
-def _raw(key: str, network: Network, p: Xiong2025Parameters) -> float:
-    """The float64 value of bound ``key`` (module docstring), the pad of ``lambda_min`` applied."""
+def _stated(key: str, network: Network, p: Xiong2025Parameters) -> float:
+    """Bound ``key`` as stated (module docstring): ``lambda_min`` by
+    :func:`~lmi_design.designs._consensus_spec.stated_lambda_min`, the others from their float64 value."""
     if key == "lambda_min":
-        eig = np.linalg.eigvalsh(leader_gain_matrix(network))
-        return float(eig[0] - _PAD * abs(eig[-1]))  # eigvalsh errors scale with the largest eigenvalue
+        return stated_lambda_min(network)
     lam = float(np.linalg.eigvalsh(leader_gain_matrix(network))[0])
     eps = min(xiong2025_observer_rate(a, b, lam, network.n_followers, p.mu) for a, b in zip(p.alpha, p.beta))
-    return eps if key == "epsilon" else xiong2025_observer_time(p.n, p.mu, eps).bound
+    return _directed(eps if key == "epsilon" else xiong2025_observer_time(p.n, p.mu, eps).bound, STATED[key] == "up")
 
 
 def stated_numbers(network: Network, params: Xiong2025Parameters) -> tuple[dict, dict, dict]:
@@ -129,7 +131,7 @@ def stated_numbers(network: Network, params: Xiong2025Parameters) -> tuple[dict,
     (109.049, 9928.5, False)
     """
     b = xiong2025_bounds(network, params)
-    bounds = {key: _directed(_raw(key, network, params), direction == "up") for key, direction in STATED.items()}
+    bounds = {key: _stated(key, network, params) for key in STATED}
     p = params
     tail = xiong2025_tracking_time(p.eta, p.zeta, p.mu1, p.mu2, 0.0, 0.0).bound
     values = {"T_ic_minus_T_ob": tail, "eta": p.eta, "zeta": p.zeta, "T_ob": b.T_ob, "T_ic": max(b.T_ic), "T": b.T}
@@ -167,7 +169,8 @@ def rebuild(certificate: Certificate) -> Rebuilt:
     claims = sections_claims(
         certificate, certificate_sections(analysis), [c for c in analysis.conditions if c.required],
         hypotheses="every required condition of xiong2025 Theorems 1-3",
-        gains="the design rule (problem.observer_gains, margin) applied to problem",
+        gains="the design rule (problem.observer_gains, margin) applied to problem, Theorem 1's minimum taken with "
+              "the stated bounds.lambda_min (rounded down, so the gains up: IEEE arithmetic of stated numbers)",
         bounds="the float64 closed form of Theorem 1 at the gains, padded by 1e-9 and rounded to 6 significant "
                "digits on the safe side (module docstring)")
     return Rebuilt(ConditionSet((), ()), {}, tuple(claims))

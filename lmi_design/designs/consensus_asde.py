@@ -17,7 +17,13 @@ The four pieces of the pattern: :class:`ConsensusAsdeSpec` (module
 raised, where needed, to ``margin`` × Theorem 1's minimum for the leader bounds of the arm
 (:func:`stability.xiong2025_conditions.theorem1_observer_gains`): the paper's ``c_3 = 10`` cannot
 dominate ``g_03·u_0 ≈ 1.2e3`` of our arm (docs/reconstruction/xiong2025.md, "DFTO").  With
-``"as-given"`` the parameters are certified unchanged — and the paper's are refused.
+``"as-given"`` the parameters are certified unchanged — and the paper's are refused.  Both
+conditions the raised gains serve are lower bounds (``c_n ≥ ḡ_0n ū_0``, ``γ_k λmin(L + B) ≥
+need_k``), so up is their safe side: ``γ_k = margin·need_k/λ`` divides by the *stated*
+``bounds.lambda_min`` (the ``eigvalsh`` value less ``1e-9·λmax``, rounded down to six digits), which
+rounds ``γ_k`` up and makes it IEEE arithmetic of stated numbers — the same float on every platform,
+whatever its LAPACK (:meth:`~lmi_design.designs._consensus_spec.ConsensusAsdeSpec.designed_parameters`).
+``c_n = margin·ḡ_0n ū_0`` uses no LAPACK or libm.
 
 **What is certified.**  A certificate is issued only if every required condition holds
 (``observer_mu_stated``, the printed ``μ ∈ (0, 1]`` that the paper's own ``μ = 2`` violates, and

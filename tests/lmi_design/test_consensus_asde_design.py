@@ -68,8 +68,12 @@ def test_designed_observer_gains_match_theorem1_minimum(scenario, rho) -> None:
     grad3 = math.hypot(ARM["Km"] / ARM["M"], ARM["H"] / ARM["M"])
     given = spec.parameters
     assert designed.gamma[0] == given.gamma[0]  # f_01 = 0, g constant: nothing to dominate
-    assert designed.gamma[1] == pytest.approx(max(given.gamma[1], 1.1 * grad2 / LAMBDA), rel=1e-12)
-    assert designed.gamma[2] == pytest.approx(max(given.gamma[2], 1.1 * grad3 / LAMBDA), rel=1e-12)
+    # Theorem 1's minimum with the stated λmin (bounds.lambda_min: eigvalsh less 1e-9·λmax, six digits, down),
+    # so the raised γ_k are rounded up by it and are IEEE arithmetic of stated numbers: exact, on every platform
+    stated = 0.133801
+    assert stated < LAMBDA < stated * (1 + 1e-5)
+    assert designed.gamma[1] == max(given.gamma[1], 1.1 * grad2 / stated)
+    assert designed.gamma[2] == max(given.gamma[2], 1.1 * grad3 / stated)
     assert (designed.alpha, designed.K, designed.k) == (given.alpha, given.K, given.k)
 
 

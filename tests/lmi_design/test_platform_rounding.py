@@ -1,0 +1,94 @@
+"""An honest certificate verifies on a platform whose LAPACK or libm differs in the last bits (issue 19).
+
+verify compares ``gains``, ``bounds``, ``problem`` and ``assumptions`` exactly, so no number stored
+there may carry a last bit that depends on the platform (MKL, OpenBLAS, Accelerate; another libm).
+Each test below plays "another platform": it perturbs the platform-dependent intermediate by a few
+ulps — an eigensolver's eigenvalues by k ulps of the largest one (its backward error scales with
+``λmax``), a trigonometric function's value, the float input of a rounding — and shows that
+
+* the certificate designed here still verifies there, and
+* designing there gives the same gains and bounds (the same JSON),
+
+while the perturbation does reach the quantity it perturbs (without the rounding rule the stored
+number would differ).
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+from lmi_design.designs import consensus_asde as ca
+from lmi_design.designs._common import lambda_min_floor, round_directed
+from lmi_design.verify import verify
+from stability.xiong2025_conditions import theorem1_observer_gains
+
+EPS = 2.0 ** -52
+ULPS = (-4, -1, 1, 4)
+
+
+def _eigvalsh_off_by(monkeypatch, k: int) -> None:
+    """``numpy.linalg.eigvalsh`` whose eigenvalues are k ulps of the largest one away (another LAPACK)."""
+    exact = np.linalg.eigvalsh
+
+    def other_platform(a, *args, **kwargs):
+        w = exact(a, *args, **kwargs)
+        return w + k * EPS * np.max(np.abs(w))
+
+    monkeypatch.setattr(np.linalg, "eigvalsh", other_platform)
+
+
+def _sections(certificate) -> str:
+    return json.dumps({"gains": certificate.gains, "bounds": certificate.bounds, "problem": certificate.problem,
+                       "assumptions": certificate.assumptions}, sort_keys=True)
+
+
+# --- the helpers ------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("k", ULPS)
+def test_round_directed_states_the_same_float_for_a_value_a_few_ulps_off(k) -> None:
+    for value in (18.77518978, 1.00396087, 0.1338017374909777, 1646.2868613800244, 6.25e-7):
+        for up in (True, False):
+            stated = round_directed(value, up, digits=6, pad=1e-9)
+            assert round_directed(value * (1 + k * EPS), up, digits=6, pad=1e-9) == stated
+            assert (stated > value) if up else (stated < value)  # the pad puts it strictly on its safe side
+
+
+def test_lambda_min_floor_is_below_the_exact_eigenvalue_and_pads_on_the_scale_of_lambda_max() -> None:
+    # a graph whose λmin is 1e-6 of λmax: a relative pad of λmin would be below eigvalsh's error
+    lam = [1e-6, 1.0]
+    assert lambda_min_floor(lam) == 9.98999e-7  # 1e-6 − 1e-9·1, rounded down to six digits
+    assert lambda_min_floor([0.1338017374909777, 4.655442381549831]) == 0.133801
+
+
+# --- consensus-asde: the gains divide by the stated λmin(L + B) ---------------------------------------
+
+@pytest.fixture(scope="module", params=[1, 2], ids=["scenario1", "scenario2"])
+def consensus(request):
+    spec = ca.ConsensusAsdeSpec.from_dict({"scenario": request.param})
+    return spec, ca.design(spec)
+
+
+@pytest.mark.parametrize("k", ULPS)
+def test_consensus_certificate_verifies_when_eigvalsh_is_a_few_ulps_off(consensus, monkeypatch, k) -> None:
+    spec, certificate = consensus
+    here = spec.lambda_min
+    _eigvalsh_off_by(monkeypatch, k)
+    assert spec.lambda_min != here  # the perturbation reaches λmin(L + B) ...
+    old_rule = theorem1_observer_gains(spec.network, spec.parameters, leader=spec.leader_bounds(), margin=1.1)
+    assert old_rule.gamma[2] != certificate.gains["gamma"][2]  # ... and the float64 rule's γ_3
+    report = verify(certificate)
+    assert report.verified, report.message
+    again = ca.design(spec)  # designed "there"
+    assert _sections(again) == _sections(certificate)
+
+
+def test_consensus_raised_gains_are_rounded_up_by_the_stated_lambda_min(consensus) -> None:
+    spec, certificate = consensus
+    stated = certificate.bounds["lambda_min"]
+    assert stated < spec.lambda_min  # rounded down: γ_k = 1.1·need_k/λ rounded up, the safe side
+    changed = {c["name"]: c["value"] for c in certificate.checks}["design.changed_gains"]
+    assert "gamma_3" in changed
+    condition = {c["name"]: c["value"] for c in certificate.checks}["theorem1.observer_gamma_3"]["values"]
+    assert certificate.gains["gamma"][2] == 1.1 * condition["rhs"] / stated  # IEEE arithmetic of stated numbers
+    assert condition["gamma*lambda_min"] >= 1.1 * condition["rhs"]  # γ_3 λmin(L + B) ≥ 1.1 × need
