@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 from lmi_design.certificate import Certificate
 from lmi_design.designs._closed_form import Sections
+from lmi_design.designs._common import lambda_min_floor
 from lmi_design.designs._formation_conditions import UNPROVED_REASONS, Condition
 from lmi_design.designs._formation_spec import gains_from_problem
 
@@ -76,6 +77,14 @@ def certificate_checks(analysis: FormationAnalysis) -> list:
     return verifiable_checks(a.conditions, a.estimator, a.uav, a.theorem3, a.collision, a.bounds)
 
 
+def _lambda_min_floor(analysis: FormationAnalysis) -> float:
+    """``λmin(H)`` as the assumptions state it: a lower bound, the same float on every platform
+    (:func:`~lmi_design.designs._common.lambda_min_floor`; the check's float64 value may differ in its
+    last bits with the platform's LAPACK, and verify compares the assumptions exactly)."""
+    values = next(c for c in analysis.conditions if c.name == "assumption2_graph").values
+    return lambda_min_floor([values["lambda_min_H"], values["lambda_max_H"]])
+
+
 def certificate_assumptions(analysis: FormationAnalysis) -> list:
     """The certificate's ``assumptions``: what the statement takes for granted, and what it does not claim."""
     spec = analysis.spec
@@ -85,9 +94,10 @@ def certificate_assumptions(analysis: FormationAnalysis) -> list:
         {"name": "estimator solved jointly",
          "statement": "the estimator (14)-(16) is implicit in the neighbours' rates: T_s holds for the update "
                       "H x_hat' = b x0' - C sig^(1-1/m)(e) - D sig^(1+1/m)(e) solved as one linear system with "
-                      "H = L + B nonsingular (check li2025.assumption2_graph); the pinned followers use x0'",
-         "value": {"lambda_min_H": next(c for c in analysis.conditions
-                                        if c.name == "assumption2_graph").values["lambda_min_H"]}},
+                      "H = L + B nonsingular (check li2025.assumption2_graph): λmin(H) >= lambda_min_H, the "
+                      "float64 eigenvalue less 1e-9·λmax(H), rounded down to 6 significant digits; the pinned "
+                      "followers use x0'",
+         "value": {"lambda_min_H": _lambda_min_floor(analysis)}},
         {"name": "estimator bound from a cited lemma",
          "statement": "bounds.estimator_time_x, _y, _theta and estimator_time rest on li2025 Lemma 1, the fixed-time "
                       "stability result it cites (Parsegov et al. 2012: V' <= -a V^c - b V^(2-c) with c in (1, 2) "
@@ -130,7 +140,8 @@ def certificate_assumptions(analysis: FormationAnalysis) -> list:
         {"name": "float64 closed forms",
          "statement": "no matrix conditions and no solver: the conditions, alpha, beta and the unproved times "
                       "are float64 evaluations; the stated estimator times are pi m/(2 sqrt(C D)) of the stored "
-                      "doubles in exact rational arithmetic (pi rounded up), rounded up to 6 significant digits"},
+                      "doubles in exact rational arithmetic (pi rounded up), rounded up to 6 significant digits; "
+                      "gains.ugv.h_a, h_b are (41) in 40-digit decimal arithmetic, rounded to the nearest double"},
     ]
 
 

@@ -15,6 +15,7 @@ simulation table.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from decimal import Decimal, localcontext
 from typing import Any, Mapping
 
 from lmi_design.designs._common import check_keys, fixed_grid
@@ -22,7 +23,7 @@ from stability._checks import finite_number, grid_steps
 from stability.errors import GraphError, SpecError
 from stability.li2025_problem import LI2025_PROBLEM, LI2025_STRAIGHT_LINE, N_UGV, LiProblem
 
-__all__ = ["FormationUavUgvSpec", "FormationSimulation", "gains_from_problem", "h_coefficients"]
+__all__ = ["FormationUavUgvSpec", "FormationSimulation", "gains_from_problem", "h_coefficients", "H_DIGITS"]
 
 _SIMULATION_KEYS = ("t_end", "dt", "varpi")
 _PROBLEM_SECTIONS = ("graph", "leader", "uav", "ugv", "initial")
@@ -165,10 +166,21 @@ class FormationUavUgvSpec:
         return self.problem == LI2025_STRAIGHT_LINE
 
 
+#: Decimal digits of :func:`h_coefficients`' arithmetic (the result is then rounded once, to float64).
+H_DIGITS = 40
+
+
 def h_coefficients(ugv: Any) -> tuple[float, float]:
     """``a``, ``b`` of li2025 (41): ``a = (r0 − μ2)/(r0 − 1) δ^{μ2−1}``, ``b = (μ2 − 1)/(r0 − 1) δ^{μ2−r0}``.
 
-    They make ``h`` and its slope ``ν2`` (45) continuous at ``|e| = δ``.
+    They make ``h`` and its slope ``ν2`` (45) continuous at ``|e| = δ``.  The certificate states them
+    in ``gains`` and verify compares them exactly, so they are computed without a float64 ``pow``
+    (libm's, whose last bit differs between platforms): in decimal arithmetic at :data:`H_DIGITS`
+    digits from the exact values of the stored doubles ``r0``, ``μ2 = m2/n2`` and ``δ`` (Python's
+    ``decimal``, the same software arithmetic on every platform), then rounded once to the nearest
+    float64 — the correctly rounded value of the formula, as good as any float64 evaluation and the
+    same float everywhere.  Nearest, not directed: no condition or bound uses ``a``, ``b`` (the
+    controller evaluates (41) itself, ``sims.li2025_ugv_law``), so neither side is safer.
 
     Examples
     --------
@@ -177,14 +189,22 @@ def h_coefficients(ugv: Any) -> tuple[float, float]:
     >>> a, b = h_coefficients(g)
     >>> abs(a * g.delta + b * g.delta ** g.r0 - g.delta ** g.mu2) < 1e-12  # h continuous at δ
     True
+    >>> a, b
+    (6.468586592953275, -24.38975272752874)
     """
-    r0, mu2, delta = ugv.r0, ugv.mu2, ugv.delta
-    return (r0 - mu2) / (r0 - 1.0) * delta ** (mu2 - 1.0), (mu2 - 1.0) / (r0 - 1.0) * delta ** (mu2 - r0)
+    with localcontext() as context:
+        context.prec = H_DIGITS
+        r0, mu2, delta = Decimal(ugv.r0), Decimal(ugv.mu2), Decimal(ugv.delta)
+        a = (r0 - mu2) / (r0 - 1) * delta ** (mu2 - 1)
+        b = (mu2 - 1) / (r0 - 1) * delta ** (mu2 - r0)
+    return float(a), float(b)
 
 
 def gains_from_problem(problem: LiProblem) -> dict:
     """The certificate's ``gains``: every field of the problem's ``UavGains`` (``uav``) and ``UgvGains``
-    (``ugv``), with the UGVs' derived ``mu1 = m1/n1``, ``mu2 = m2/n2`` and ``h_a``, ``h_b`` of (41).
+    (``ugv``), with the UGVs' derived ``mu1 = m1/n1``, ``mu2 = m2/n2`` (IEEE divisions) and ``h_a``,
+    ``h_b`` of (41) (:func:`h_coefficients`: decimal arithmetic, no libm) — every number the same float
+    on every platform, so verify compares them exactly.
 
     Examples
     --------

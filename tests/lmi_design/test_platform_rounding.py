@@ -15,12 +15,16 @@ number would differ).
 
 import json
 
+import mpmath
 import numpy as np
 import pytest
 
 from lmi_design.designs import consensus_asde as ca
+from lmi_design.designs import formation_uav_ugv as fu
 from lmi_design.designs._common import lambda_min_floor, round_directed
+from lmi_design.designs._formation_spec import h_coefficients
 from lmi_design.verify import verify
+from stability.li2025_problem import LiProblem, UgvGains
 from stability.xiong2025_conditions import theorem1_observer_gains
 
 EPS = 2.0 ** -52
@@ -92,3 +96,47 @@ def test_consensus_raised_gains_are_rounded_up_by_the_stated_lambda_min(consensu
     condition = {c["name"]: c["value"] for c in certificate.checks}["theorem1.observer_gamma_3"]["values"]
     assert certificate.gains["gamma"][2] == 1.1 * condition["rhs"] / stated  # IEEE arithmetic of stated numbers
     assert condition["gamma*lambda_min"] >= 1.1 * condition["rhs"]  # γ_3 λmin(L + B) ≥ 1.1 × need
+
+
+# --- formation-uav-ugv: h_a, h_b in decimal arithmetic; λmin(H) in the assumptions rounded down ----------
+
+@pytest.fixture(scope="module")
+def formation():
+    spec = fu.FormationUavUgvSpec()
+    return spec, fu.design(spec)
+
+
+@pytest.mark.parametrize("k", ULPS)
+def test_formation_certificate_verifies_when_eigvalsh_is_a_few_ulps_off(formation, monkeypatch, k) -> None:
+    spec, certificate = formation
+    here = fu.analyse(spec).conditions[0].values["lambda_min_H"]
+    _eigvalsh_off_by(monkeypatch, k)
+    there = fu.analyse(spec).conditions[0].values["lambda_min_H"]
+    assert there != here  # the check's float64 λmin(H) moves (compared to 1e-9) ...
+    stated = {a["name"]: a for a in certificate.assumptions}["estimator solved jointly"]["value"]["lambda_min_H"]
+    assert stated < min(here, there)  # ... the assumption's lower bound does not
+    report = verify(certificate)
+    assert report.verified, report.message
+    assert _sections(fu.design(spec)) == _sections(certificate)
+
+
+@pytest.mark.parametrize("ugv", [{}, {"r0": 1.5, "delta": 0.37}, {"m2": 1.0, "n2": 3.0, "delta": 2.5},
+                                 {"r0": 1.9999, "delta": 1e-3}])
+def test_formation_h_coefficients_are_the_correctly_rounded_formula_not_a_platform_pow(ugv) -> None:
+    # every correct evaluation gives the correctly rounded value; a float64 pow's last bit is libm's
+    g = UgvGains(**ugv)
+    with mpmath.workdps(60):
+        r0, mu2, delta = (mpmath.mpf(x) for x in (g.r0, g.mu2, g.delta))
+        exact = (float((r0 - mu2) / (r0 - 1) * delta ** (mu2 - 1)), float((mu2 - 1) / (r0 - 1) * delta ** (mu2 - r0)))
+    assert h_coefficients(g) == exact
+    gains = fu.gains_from_problem(LiProblem.from_dict({"ugv": ugv}))["ugv"]
+    assert (gains["h_a"], gains["h_b"]) == exact
+
+
+def test_formation_float64_pow_is_not_the_stated_h_b() -> None:
+    # why the decimal evaluation: for §5.1's gains the float64 formula is 2 ulps off the correctly rounded b,
+    # a last bit that another libm's pow may put elsewhere
+    g = UgvGains()
+    float_b = (g.mu2 - 1.0) / (g.r0 - 1.0) * g.delta ** (g.mu2 - g.r0)
+    _, b = h_coefficients(g)
+    assert float_b != b and abs(float_b - b) <= 2 * np.spacing(abs(b))
