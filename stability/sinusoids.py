@@ -77,6 +77,26 @@ class SinusoidSum:
             value = value + amplitude * frequency ** k * (np.sin(phase) if kind == "sin" else np.cos(phase))
         return value
 
+    def at_zero(self) -> float:
+        """``f(0) = constant + Σ_cos a_k`` (the sine terms vanish), without evaluating a trigonometric function.
+
+        IEEE additions in the order of the terms, so the same float on every platform and equal to
+        ``f(0.0)`` (whose ``cos 0 = 1``, ``sin 0 = 0``, ``ω⁰ = 1`` are exact in a correct libm, but go
+        through numpy's and libm's trigonometric code): a number a certificate states exactly may
+        use it (wu2025's ``ı``, from the bounds at ``t = 0``).
+
+        Examples
+        --------
+        >>> f = SinusoidSum(-1.7, ((0.3, "cos", math.pi / 3), (0.2, "sin", 2.0), (-0.1, "cos", 5.0)))
+        >>> f.at_zero(), f.at_zero() == float(f(0.0))
+        (-1.5, True)
+        """
+        value = self.constant
+        for amplitude, kind, _ in self.terms:
+            if kind == "cos":
+                value = value + amplitude
+        return value
+
     def minimum(self) -> float:
         """A guaranteed lower bound of ``f`` over all ``t``: ``constant − Σ|a_k|`` (exact for one term)."""
         return self.constant - self._swing()

@@ -154,6 +154,18 @@ class StateBounds:
         """``u(t)``, shape (2, 3, ...)."""
         return self._stack(t, "upper", 0)
 
+    def lower_at_zero(self) -> np.ndarray:
+        """``ℓ(0)``, shape (2, 3), without a trigonometric call (:meth:`SinusoidSum.at_zero`): the same
+        float on every platform, equal to ``lower(0.0)``."""
+        return self._at_zero("lower")
+
+    def upper_at_zero(self) -> np.ndarray:
+        """``u(0)``, shape (2, 3), as :meth:`lower_at_zero`."""
+        return self._at_zero("upper")
+
+    def _at_zero(self, side: str) -> np.ndarray:
+        return np.array([[f.at_zero() for f in getattr(self, f"{kind}_{side}")] for kind in ("angle", "rate")])
+
     def lower_rate(self, t: ArrayLike) -> np.ndarray:
         """``ℓ̇(t)``, shape (2, 3, ...)."""
         return self._stack(t, "lower", 1)

@@ -137,9 +137,15 @@ class AttitudeProblem:
         return check_wu2025_graph(self.network)
 
     def iota(self) -> np.ndarray:
-        """``ı`` per follower, order (angle, rate) and axis, shape (N, 2, 3): ``iota_fraction`` × the limit (11)."""
+        """``ı`` per follower, order (angle, rate) and axis, shape (N, 2, 3): ``iota_fraction`` × the limit (11).
+
+        IEEE arithmetic of the problem's numbers only (the bounds at ``t = 0`` without a trigonometric
+        call, :meth:`~stability.wu2025_parameters.StateBounds.lower_at_zero`): the same float on every
+        platform, which a certificate's ``gains.iota`` needs (verify compares it exactly), and what the
+        controller uses.
+        """
         start = np.stack([np.array(self.initial_angles), np.array(self.initial_rates)], axis=1)
-        limit = iota_limit(-self.bounds.lower(0.0)[None], self.bounds.upper(0.0)[None], start)
+        limit = iota_limit(-self.bounds.lower_at_zero()[None], self.bounds.upper_at_zero()[None], start)
         return self.gains.iota_fraction * limit
 
     @classmethod

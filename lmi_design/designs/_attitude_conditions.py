@@ -103,7 +103,7 @@ def leader_margin(problem: AttitudeProblem, t_end: float) -> dict:
 def _iota_ratio(problem: AttitudeProblem) -> float:
     """``max ı/limit`` over every follower and state, the limit (11) recomputed from the bounds at 0."""
     start = np.stack([np.array(problem.initial_angles), np.array(problem.initial_rates)], axis=1)
-    limit = iota_limit(-problem.bounds.lower(0.0)[None], problem.bounds.upper(0.0)[None], start)
+    limit = iota_limit(-problem.bounds.lower_at_zero()[None], problem.bounds.upper_at_zero()[None], start)
     return float(np.max(problem.iota() / limit))
 
 

@@ -108,7 +108,8 @@ def certificate_assumptions(analysis: AttitudeAnalysis) -> list:
         {"name": "float64 closed forms",
          "statement": "no matrix conditions and no solver: the conditions and Q1, Q2 are float64 evaluations; "
                       "trigger_interval_max is the exact value of the stored gains rounded up to 6 significant "
-                      "digits"},
+                      "digits; gains.iota is IEEE arithmetic of the problem's numbers (the bounds at t = 0 "
+                      "without a trigonometric call)"},
     ]
 
 

@@ -171,7 +171,8 @@ class AttitudeSelftriggeredSpec:
 def gains_from_problem(problem: AttitudeProblem) -> dict:
     """The certificate's ``gains``: every field of the problem's
     :class:`~stability.wu2025_parameters.Wu2025Gains` and ``iota``, the derived ``ı`` per follower,
-    (angle, rate) and axis (N × 2 × 3, :meth:`AttitudeProblem.iota`).
+    (angle, rate) and axis (N × 2 × 3, :meth:`AttitudeProblem.iota`: IEEE arithmetic of the problem's
+    numbers, no libm, so the same floats on every platform and verify compares them exactly).
 
     Examples
     --------

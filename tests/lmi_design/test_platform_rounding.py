@@ -19,6 +19,7 @@ import mpmath
 import numpy as np
 import pytest
 
+from lmi_design.designs import attitude_selftriggered as at
 from lmi_design.designs import consensus_asde as ca
 from lmi_design.designs import formation_uav_ugv as fu
 from lmi_design.designs._common import lambda_min_floor, round_directed
@@ -140,3 +141,38 @@ def test_formation_float64_pow_is_not_the_stated_h_b() -> None:
     float_b = (g.mu2 - 1.0) / (g.r0 - 1.0) * g.delta ** (g.mu2 - g.r0)
     _, b = h_coefficients(g)
     assert float_b != b and abs(float_b - b) <= 2 * np.spacing(abs(b))
+
+
+# --- attitude-selftriggered: ı from the bounds at t = 0 without a trigonometric call -------------------
+
+def _trig_off_by(monkeypatch, k: int) -> None:
+    """``numpy.sin``, ``numpy.cos`` k ulps off, even at 0 (another platform's vectorised libm, at its worst)."""
+    for name in ("sin", "cos"):
+        exact = getattr(np, name)
+        monkeypatch.setattr(np, name, lambda x, *a, _f=exact, **kw: _f(x, *a, **kw) * (1 + k * EPS) + k * EPS)
+
+
+@pytest.fixture(scope="module")
+def attitude():
+    spec = at.AttitudeSelftriggeredSpec()
+    return spec, at.design(spec)
+
+
+@pytest.mark.parametrize("k", ULPS)
+def test_attitude_certificate_verifies_when_sin_and_cos_are_a_few_ulps_off(attitude, monkeypatch, k) -> None:
+    spec, certificate = attitude
+    bounds = spec.problem.bounds
+    here = bounds.lower(0.0)
+    _trig_off_by(monkeypatch, k)
+    assert np.cos(0.0) != 1.0  # the perturbation reaches cos 0, which the bounds at 0 went through
+    assert np.array_equal(bounds.lower_at_zero(), here)  # ... not the ones ı is computed from
+    report = verify(certificate)
+    assert report.verified, report.message
+    assert _sections(at.design(spec)) == _sections(certificate)
+
+
+@pytest.mark.parametrize("k", ULPS)
+def test_attitude_certificate_verifies_when_eigvalsh_is_a_few_ulps_off(attitude, monkeypatch, k) -> None:
+    _, certificate = attitude
+    _eigvalsh_off_by(monkeypatch, k)
+    assert verify(certificate).verified
