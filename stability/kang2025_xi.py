@@ -183,7 +183,8 @@ class XiConstants:
     xi0_pair : tuple of int or None
         ``(i, j)`` attaining ``xi0`` (``None`` for one topology).
     xi1_topology, xi2_topology, xi3_topology : int
-        The topology attaining each extremum.
+        The topology attaining each extremum: the first within 1e-9 (relative) of it, so that a tie
+        is not broken by the eigensolver's last bits (:data:`TIE_TOLERANCE`); ``xi0_pair`` likewise.
 
     Examples
     --------
@@ -265,14 +266,31 @@ def xi_constants(topologies: SwitchingTopologies | Sequence[Any], alpha: float,
     e1 = [float(_gen_eigvals(m.xi_breve, m.xi)[0]) for m in mats]
     e2 = [float(_gen_eigvals(m.xi_bar, m.xi)[0]) for m in mats]
     e3 = [float(_gen_eigvals(m.xi_hat, m.xi)[-1]) for m in mats]
-    xi0, pair = 1.0, None
-    for i, mi in enumerate(mats):
-        for j, mj in enumerate(mats):
-            if i != j:
-                # V1 after a switch i -> j: ½ηᵀΞjη <= λmax(Ξi⁻¹Ξj) · ½ηᵀΞiη (Lemma 3)
-                v = float(_gen_eigvals(mj.xi, mi.xi)[-1])
-                if pair is None or v > xi0:
-                    xi0, pair = v, (i + 1, j + 1)
-    k1, k2, k3 = int(np.argmin(e1)), int(np.argmin(e2)), int(np.argmax(e3))
-    return XiConstants(xi0=xi0, xi1=e1[k1], xi2=e2[k2], xi3=e3[k3], xi0_pair=pair,
+    pairs = [(i + 1, j + 1) for i in range(len(mats)) for j in range(len(mats)) if i != j]
+    # V1 after a switch i -> j: ½ηᵀΞjη <= λmax(Ξi⁻¹Ξj) · ½ηᵀΞiη (Lemma 3)
+    e0 = [float(_gen_eigvals(mats[j - 1].xi, mats[i - 1].xi)[-1]) for i, j in pairs]
+    xi0, pair = (max(e0), pairs[_first_extreme(e0, largest=True)]) if pairs else (1.0, None)
+    k1, k2, k3 = _first_extreme(e1), _first_extreme(e2), _first_extreme(e3, largest=True)
+    return XiConstants(xi0=xi0, xi1=min(e1), xi2=min(e2), xi3=max(e3), xi0_pair=pair,
                        xi1_topology=k1 + 1, xi2_topology=k2 + 1, xi3_topology=k3 + 1)
+
+
+#: Relative gap within which two topologies (or pairs) tie for an extremum: the first of them is named.
+TIE_TOLERANCE = 1e-9
+
+
+def _first_extreme(values: Sequence[float], *, largest: bool = False) -> int:
+    """The first index whose value is within :data:`TIE_TOLERANCE` (relative) of the extremum.
+
+    Not ``argmin``: topologies whose constants are equal, or equal to the float64 error, would be
+    named by the last bits of the eigensolver — kang2025's two topologies have Ξ1 equal to 6e-16
+    relative (the float64 values differ by 9e-15, in the wrong order), so the index would depend on
+    the platform's LAPACK, and a certificate's checks compare it exactly.
+
+    Examples
+    --------
+    >>> _first_extreme([0.3938835646278161, 0.3938835646278124]), _first_extreme([1.0, 3.0, 2.0], largest=True)
+    (0, 1)
+    """
+    best = max(values) if largest else min(values)
+    return next(k for k, v in enumerate(values) if abs(v - best) <= TIE_TOLERANCE * abs(best))
