@@ -5,15 +5,19 @@ The float64 constants ``Ξ0 … Ξ3`` and ``Ξ_λ`` are stated rounded to the sa
 matrices ``Ξσ, Ξ̆σ, Ξ̄σ, Ξ̂σ`` in :class:`~fractions.Fraction` arithmetic from the Laplacian weights and
 parameters read as their decimals; :func:`comparison_from_constants`, :func:`stated_conditions` and
 :func:`derived_bounds` give the comparison inequality, the Theorem 1 verdicts and the bounds that follow
-from the stated constants, each evaluated in float64 and rounded up (:func:`upper`: a pad of 1e-9
-relative, far above the float64 error of these few operations, then 12 significant digits).  Why this proves what the certificate says: the docstring of
+from the stated constants.  The stated bounds are evaluated in :data:`DECIMAL_DIGITS`-digit decimal
+arithmetic from the exact stored doubles (:func:`derived_values`: no float64 ``log`` or ``pow``, whose
+last bits are the platform's libm, so every platform states the same floats and verify compares them
+exactly) and rounded up (:func:`upper_decimal`: a pad of 1e-9 relative, then 12 significant digits);
+the float64 comparison inequality and settling time remain the records of ``checks`` (compared to
+1e-9).  Why this proves what the certificate says: the docstring of
 :mod:`lmi_design.designs.bipartite_switching`, which is the only user of this module.
 """
 
 from __future__ import annotations
 
 import math
-from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
+from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal, localcontext
 from fractions import Fraction
 from typing import TYPE_CHECKING, Mapping
 
@@ -44,6 +48,9 @@ __all__ = [
     "stated_from",
     "steps_matching",
     "upper",
+    "upper_decimal",
+    "derived_values",
+    "DECIMAL_DIGITS",
     "comparison_from_constants",
     "stated_conditions",
     "derived_bounds",
@@ -54,6 +61,8 @@ DIGITS = 6
 _PAD = 1e-9
 #: Significant digits of the derived bounds (``Tc_min`` …), rounded up after the same pad.
 DERIVED_DIGITS = 12
+#: Decimal digits of the derived bounds' arithmetic (:func:`derived_values`).
+DECIMAL_DIGITS = 50
 #: Extra units of the last digit the design may add to a stated constant that a first rounding could
 #: not prove (the float eigensolver on the wrong side); verify accepts exactly these roundings.
 MAX_STEPS = 3
@@ -193,7 +202,9 @@ def float_constants(result: Theorem1Result, topologies: SwitchingTopologies) -> 
 
 
 def upper(value: float) -> float:
-    """A derived bound as stated: its float64 value padded by 1e-9 and rounded up to 12 significant digits.
+    """A float64 value rounded up as a derived bound is stated: :func:`upper_decimal` of its exact value
+    (the pad of 1e-9, 12 significant digits).  The stated bounds themselves are :func:`upper_decimal` of
+    :func:`derived_values`, not of a float64 evaluation.
 
     Zero stays zero: a derived bound is zero only exactly (``ln Ξ0 = 0`` for ``Ξ0 = 1``, ``d4 = 0``).
 
@@ -202,7 +213,79 @@ def upper(value: float) -> float:
     >>> upper(5.887983711119712), upper(0.0)
     (5.88798371701, 0.0)
     """
-    return 0.0 if value == 0 else _directed(value, True, digits=DERIVED_DIGITS)
+    return upper_decimal(Decimal(value))
+
+
+def upper_decimal(value: Decimal) -> float:
+    """A derived bound as stated: ``value`` padded by 1e-9 (relative) and rounded up to 12 significant
+    digits, in decimal arithmetic, then to the nearest double (12 digits are exact to far below its ulp).
+
+    Zero stays zero, as in :func:`upper`.
+
+    Examples
+    --------
+    >>> upper_decimal(Decimal("5.887983711119712")), upper_decimal(Decimal(0))
+    (5.88798371701, 0.0)
+    """
+    if value == 0:
+        return 0.0
+    with localcontext() as context:
+        context.prec = DECIMAL_DIGITS
+        padded = value + abs(value) * Decimal(_PAD)
+        quantum = Decimal(1).scaleb(padded.adjusted() - (DERIVED_DIGITS - 1))
+        return float(padded.quantize(quantum, rounding=ROUND_CEILING))
+
+
+def derived_values(p: BipartiteControlParameters, n_followers: int, stated: Mapping[str, float], *,
+                   settling: bool) -> dict[str, Decimal]:
+    """The derived bounds before rounding: ``Tc_min`` and, with ``settling``, ``Tf_max``, ``V_residual``,
+    ``V_residual_before_switch`` and (``Ξ_λ > 0``) ``eta_residual``, in decimal arithmetic.
+
+    The formulas of :func:`comparison_from_constants` and
+    :func:`stability.settling.switched_fixed_time_bound` (``start_at_switch``), evaluated at
+    :data:`DECIMAL_DIGITS` digits from the exact values of the stored doubles (``stated`` and the
+    parameters; ``ln``, ``exp``, ``**`` and ``sqrt`` of Python's :mod:`decimal`, software arithmetic
+    that gives the same digits on every platform).  A float64 evaluation was within 8.5 eps of these
+    values for kang2025's example (``T_f = .../d̃`` amplifies the error of ``d̃ = d1 − ln μ/T_c`` by
+    ``d1/d̃``, 54 there and without limit as ``T_c`` nears ``Tc_min``), which 12 digits do not always
+    absorb, and a libm's ``log`` or ``pow`` may move it on another platform.  At 50 digits the error is
+    below 1e-30 relative for any ``d1/d̃`` up to 1e18, far inside the 1e-9 pad of :func:`upper_decimal`.
+    Needs ``Ξ1 > 0`` and, with ``settling``, ``T_c > Tc_min`` (:func:`derived_bounds` checks both).
+    """
+    with localcontext() as context:
+        context.prec = DECIMAL_DIGITS
+        D = Decimal
+        one, two = D(1), D(2)
+        a, b, nu, rho, chi, tc = (D(x) for x in (p.a, p.b, p.nu, p.rho, p.chi, p.dwell_time))
+        ka, kb, k5, k6, th, ep = (D(x) for x in (p.kappa_a, p.kappa_b, p.kappa5, p.kappa6, p.theta_max,
+                                                   p.epsilon_max))
+        xi0, xi1, xi2, xi3 = (D(stated[k]) for k in ("Xi0", "Xi1", "Xi2", "Xi3"))
+        n = D(n_followers)
+
+        def power(x: Decimal, y: Decimal) -> Decimal:
+            return D(0) if x == 0 else x ** y  # 0^y = 0 for the exponents here (y > 0)
+
+        d1 = min(xi1, rho)
+        ln_mu = xi0.ln()
+        out = {"Tc_min": ln_mu / d1}
+        if not settling:
+            return out
+        d2 = min(ka * power(two * xi2, a), k5 * power(two * nu, a))
+        d3 = power(two, one - b) * power(n, one - b) * min(two * kb * power(xi2, b), k6 * power(two * nu, b))
+        d4 = (power(two, a) * k5 * n * power(th, two * a) + power(two, two * b - one) * k6 * n * power(th, two * b)
+              + xi3 / (two * xi1) * n * ep * ep + rho / (two * nu) * n * th * th)
+        d_tilde = d1 - ln_mu / tc
+        numerator = (one + d1 / (chi * d2)).ln() / (one - a) + (one + d1 / (chi * d3)).ln() / (b - one)
+        out["Tf_max"] = numerator / d_tilde
+        if d4 == 0:
+            r = D(0)
+        else:
+            r = min(power(d4 / ((one - chi) * d2), one / a), power(d4 / ((one - chi) * d3), one / b))
+        out["V_residual"], out["V_residual_before_switch"] = xi0 * r, r
+        xi_lambda = D(stated["Xi_lambda_min"])
+        if xi_lambda > 0:
+            out["eta_residual"] = (two * xi0 * r / xi_lambda).sqrt()
+        return out
 
 
 def stated_from(constants: Mapping[str, float], steps: Mapping[str, int], *, switches: bool = True
@@ -289,7 +372,7 @@ def stated_conditions(result: Theorem1Result, stated: Mapping[str, float] | None
                           lhs <= rhs)
         elif check.name == "dwell_time":
             d1 = min(stated["Xi1"], p.rho)
-            tmin = upper(math.log(stated["Xi0"]) / d1) if d1 > 0 else math.inf
+            tmin = upper_decimal(derived_values(p, 0, stated, settling=False)["Tc_min"]) if d1 > 0 else math.inf
             check = _with(check, {"T_c": p.dwell_time, "ln(Xi0)/d1": tmin, "Xi0": stated["Xi0"], "d1": d1},
                           p.dwell_time > tmin)
         out.append(check)
@@ -299,22 +382,23 @@ def stated_conditions(result: Theorem1Result, stated: Mapping[str, float] | None
 def derived_bounds(spec: BipartiteSwitchingSpec, stated: Mapping[str, float]
                    ) -> tuple[dict, ComparisonInequality | None, SwitchedSettlingTime | None]:
     """``Tc_min``, ``Tf_max``, the residual sets and ``eta_residual`` from the stated constants, each
-    rounded up (:func:`upper`; ``None`` where undefined: ``Ξ1 ≤ 0``, or ``T_c ≤ Tc_min``)."""
+    rounded up (:func:`derived_values` in decimal arithmetic, :func:`upper_decimal`; ``None`` where
+    undefined: ``Ξ1 ≤ 0``, or ``T_c ≤ Tc_min``), with the float64 comparison inequality and settling
+    time (the records of ``checks``)."""
     p = spec.parameters
+    n = spec.topologies.n_followers
     bounds: dict[str, float | None] = {key: stated[key] for key in STATED}
     bounds.update(Tc_min=None, Tf_max=None, V_residual=None, V_residual_before_switch=None, eta_residual=None)
     if not stated["Xi1"] > 0:
         return bounds, None, None
-    comparison = comparison_from_constants(p, spec.topologies.n_followers, Xi0=stated["Xi0"], Xi1=stated["Xi1"],
-                                           Xi2=stated["Xi2"], Xi3=stated["Xi3"])
-    bounds["Tc_min"] = upper(comparison.dwell_time_min)
+    comparison = comparison_from_constants(p, n, Xi0=stated["Xi0"], Xi1=stated["Xi1"], Xi2=stated["Xi2"],
+                                           Xi3=stated["Xi3"])
+    bounds["Tc_min"] = upper_decimal(derived_values(p, n, stated, settling=False)["Tc_min"])
     if not p.dwell_time > bounds["Tc_min"]:
         return bounds, comparison, None
     c = comparison
     settling = switched_fixed_time_bound(c.d1, c.d2, c.d3, c.d4, c.iota, c.j, mu=c.mu, Tc=p.dwell_time, chi=c.chi)
-    bounds.update(Tf_max=upper(settling.bound), V_residual=upper(settling.residual),
-                  V_residual_before_switch=upper(settling.residual_before_switch))
-    if stated["Xi_lambda_min"] > 0:
-        # V ≥ V1 = ½ηᵀ(Ξσ⊗I)η ≥ ½ Ξ_λ ‖η‖²
-        bounds["eta_residual"] = upper(math.sqrt(2 * settling.residual / stated["Xi_lambda_min"]))
+    # V ≥ V1 = ½ηᵀ(Ξσ⊗I)η ≥ ½ Ξ_λ ‖η‖² gives eta_residual = √(2 V_residual/Ξ_λ)
+    exact = derived_values(p, n, stated, settling=True)
+    bounds.update({key: upper_decimal(value) for key, value in exact.items()})
     return bounds, comparison, settling

@@ -13,10 +13,14 @@ Comparison rules:
 * ``bounds.Xi0`` … ``bounds.Xi_lambda_min``: exactly one of the design's roundings of the float64
   constant (padded by 1e-9, six significant digits on the safe side, plus at most
   :data:`~lmi_design.designs._bipartite_conditions.MAX_STEPS` extra units of the last digit), and
-  proved on the safe side by the exact conditions;
+  proved on the safe side by the exact conditions.  The float64 constant comes from LAPACK
+  eigenvalues, whose last bits differ between platforms; six digits are ~10⁸ times coarser, so
+  another platform finds the same rounding unless the value lies within a few ulps of a multiple of
+  the sixth digit (about 1e-8 per constant), and then it is refuted, the safe side;
 * the derived bounds (``Tc_min``, ``Tf_max``, the residual sets, ``eta_residual``): exactly, as
-  recomputed from the stated constants (each rounded up, :func:`~lmi_design.designs._bipartite_conditions.upper`);
-  a bound one ulp off is refuted;
+  recomputed from the stated constants in decimal arithmetic (the same digits on every platform, each
+  rounded up, :func:`~lmi_design.designs._bipartite_conditions.upper_decimal`); a bound one ulp off is
+  refuted;
 * ``checks``: each exact condition's entry is exactly :func:`~lmi_design.verify.condition_check`
   with its proof's verdict; every other entry (``theorem1.*``, ``comparison``,
   ``constants (float64)``, ``guarantee``) is recomputed whole, floats to 1e-9 relative (float64

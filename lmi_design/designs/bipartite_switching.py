@@ -31,9 +31,11 @@ also a non-strict one.  From the stated constants and ``problem`` alone follow `
 (``d1 = min(Ξ1, ρ)``, ``= ln Ξ0/Ξ1`` when ``ρ ≥ Ξ1``), ``Tf_max``
 (:func:`stability.settling.switched_fixed_time_bound` with ``d1 … d4`` of the comparison inequality
 (62) as corrected in docs/derivations/bipartite_switching.md (S6)), the residual sets and every
-Theorem 1 verdict; each derived bound is its float64 value padded by 1e-9 and rounded up to 12
-significant digits (:func:`~lmi_design.designs._bipartite_conditions.upper`), and ``T_c`` must
-exceed that ``Tc_min``.  Any safe-side constants give a valid comparison inequality, so these
+Theorem 1 verdict; each derived bound is evaluated in 50-digit decimal arithmetic from the stored
+doubles (:func:`~lmi_design.designs._bipartite_conditions.derived_values`: no float64 ``log`` or
+``pow``, so the same digits on every platform), padded by 1e-9 and rounded up to 12 significant
+digits (:func:`~lmi_design.designs._bipartite_conditions.upper_decimal`), and ``T_c`` must exceed
+that ``Tc_min``.  Any safe-side constants give a valid comparison inequality, so these
 numbers are proved consequences of the stated constants.  Every number stated is proved: the
 certificate has no ``estimates``.  ``rebuild`` (:mod:`lmi_design.designs._bipartite_verify`)
 returns the exact conditions and re-derives every key of the certificate (its module docstring

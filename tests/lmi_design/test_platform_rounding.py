@@ -14,16 +14,22 @@ number would differ).
 """
 
 import json
+import math
+import tomllib
 
 import mpmath
 import numpy as np
 import pytest
+import scipy.linalg
 
 from lmi_design.designs import attitude_selftriggered as at
+from lmi_design.designs import bipartite_switching as bs
 from lmi_design.designs import consensus_asde as ca
 from lmi_design.designs import formation_uav_ugv as fu
+from lmi_design.designs._bipartite_conditions import derived_values, upper, upper_decimal
 from lmi_design.designs._common import lambda_min_floor, round_directed
 from lmi_design.designs._formation_spec import h_coefficients
+from lmi_design.registry import example_text
 from lmi_design.verify import verify
 from stability.li2025_problem import LiProblem, UgvGains
 from stability.xiong2025_conditions import theorem1_observer_gains
@@ -176,3 +182,101 @@ def test_attitude_certificate_verifies_when_eigvalsh_is_a_few_ulps_off(attitude,
     _, certificate = attitude
     _eigvalsh_off_by(monkeypatch, k)
     assert verify(certificate).verified
+
+
+# --- bipartite-switching: stated constants from LAPACK, derived bounds in decimal arithmetic -------------
+
+def _kang_spec(**parameters):
+    spec = bs.spec_from_config(tomllib.loads(example_text("bipartite-switching")))
+    if not parameters:
+        return spec
+    d = spec.to_dict()
+    d["parameters"] = {**d["parameters"], **parameters}
+    return bs.BipartiteSwitchingSpec.from_dict(d)
+
+
+def _scipy_eigh_off_by(monkeypatch, k: int) -> None:
+    exact = scipy.linalg.eigh
+
+    def other_platform(*args, **kwargs):
+        w = exact(*args, **kwargs)
+        return w + k * EPS * np.max(np.abs(w)) if kwargs.get("eigvals_only") else w
+
+    monkeypatch.setattr(scipy.linalg, "eigh", other_platform)
+
+
+def _log_off_by(monkeypatch, k: int) -> None:
+    for name in ("log", "log1p"):
+        exact = getattr(math, name)
+        monkeypatch.setattr(math, name, lambda x, _f=exact: _f(x) * (1 + k * EPS))
+
+
+@pytest.fixture(scope="module")
+def bipartite():
+    spec = _kang_spec()
+    return spec, bs.design(spec)
+
+
+@pytest.mark.parametrize("k", ULPS)
+def test_bipartite_certificate_verifies_when_the_eigensolvers_are_a_few_ulps_off(bipartite, monkeypatch, k) -> None:
+    spec, certificate = bipartite
+    here = bs.analyse(spec).exact_constants
+    _eigvalsh_off_by(monkeypatch, k)
+    _scipy_eigh_off_by(monkeypatch, k)
+    there = bs.analyse(spec).exact_constants
+    assert all(there[key] != here[key] for key in ("Xi1", "Xi2", "Xi3", "Xi_lambda_min"))  # the float constants move
+    report = verify(certificate)
+    assert report.verified, report.message
+    assert _sections(bs.design(spec)) == _sections(certificate)
+
+
+@pytest.mark.parametrize("k", ULPS)
+def test_bipartite_certificate_verifies_when_log_is_a_few_ulps_off(bipartite, monkeypatch, k) -> None:
+    spec, certificate = bipartite
+    here = bs.analyse(spec).settling.bound
+    _log_off_by(monkeypatch, k)
+    assert bs.analyse(spec).settling.bound != here  # the float64 T_f of the checks record moves (to 1e-9) ...
+    report = verify(certificate)  # ... the stated bounds, from decimal arithmetic, do not
+    assert report.verified, report.message
+    assert _sections(bs.design(spec)) == _sections(certificate)
+
+
+def _mp_derived(spec, stated) -> dict:
+    """The derived bounds of docs/derivations/bipartite_switching.md (S6) and Lemma 6 in mpmath, 80 digits."""
+    p, mp = spec.parameters, mpmath.mpf
+    n = spec.topologies.n_followers
+    a, b, nu, rho, chi, tc = (mp(x) for x in (p.a, p.b, p.nu, p.rho, p.chi, p.dwell_time))
+    ka, kb, k5, k6, th, ep = (mp(x) for x in (p.kappa_a, p.kappa_b, p.kappa5, p.kappa6, p.theta_max, p.epsilon_max))
+    x0, x1, x2, x3, xl = (mp(stated[k]) for k in ("Xi0", "Xi1", "Xi2", "Xi3", "Xi_lambda_min"))
+    d1 = min(x1, rho)
+    d2 = min(ka * (2 * x2) ** a, k5 * (2 * nu) ** a)
+    d3 = mp(2) ** (1 - b) * mp(n) ** (1 - b) * min(2 * kb * x2 ** b, k6 * (2 * nu) ** b)
+    d4 = (mp(2) ** a * k5 * n * th ** (2 * a) + mp(2) ** (2 * b - 1) * k6 * n * th ** (2 * b)
+          + x3 / (2 * x1) * n * ep ** 2 + rho / (2 * nu) * n * th ** 2)
+    tf = (mpmath.log1p(d1 / (chi * d2)) / (1 - a) + mpmath.log1p(d1 / (chi * d3)) / (b - 1)) / (d1 - mpmath.log(x0) / tc)
+    r = min((d4 / ((1 - chi) * d2)) ** (1 / a), (d4 / ((1 - chi) * d3)) ** (1 / b))
+    return {"Tc_min": mpmath.log(x0) / d1, "Tf_max": tf, "V_residual": x0 * r, "V_residual_before_switch": r,
+            "eta_residual": mpmath.sqrt(2 * x0 * r / xl)}
+
+
+@pytest.mark.parametrize("parameters", [{}, {"dwell_time": 5.888}, {"dwell_time": 50.0, "chi": 0.9},
+                                        {"theta_max": 0.0, "chi": 0.1}])
+def test_bipartite_derived_values_are_the_formulas_to_far_below_the_pad(parameters) -> None:
+    spec = _kang_spec(**parameters)
+    analysis = bs.analyse(spec)
+    values = derived_values(spec.parameters, spec.topologies.n_followers, analysis.stated, settling=True)
+    with mpmath.workdps(80):
+        reference = _mp_derived(spec, analysis.stated)
+        for key, value in values.items():
+            assert abs(mpmath.mpf(str(value)) / reference[key] - 1) < mpmath.mpf("1e-30"), key
+    assert {key: analysis.bounds[key] for key in values} == {key: upper_decimal(v) for key, v in values.items()}
+
+
+def test_bipartite_float64_tf_near_tc_min_is_too_far_off_for_twelve_digits() -> None:
+    # T_f = .../(d1 − ln Ξ0/T_c): at T_c = 5.888 (Tc_min = 5.8879837…) float64 loses 1e-11 of T_f, so its
+    # 12-digit rounding was another number than the formula's — and a libm's log one ulp off moves it again
+    spec = _kang_spec(dwell_time=5.888)
+    analysis = bs.analyse(spec)
+    assert upper(analysis.settling.bound) != analysis.bounds["Tf_max"]
+    assert analysis.bounds["Tf_max"] == upper_decimal(
+        derived_values(spec.parameters, spec.topologies.n_followers, analysis.stated, settling=True)["Tf_max"])
