@@ -48,6 +48,7 @@ __all__ = ["Condition", "LEADER_GRID_STEP", "UNPROVED_REASONS", "AttitudeAnalysi
 #: Largest step of the grid on which Assumption 2 is checked [s].
 LEADER_GRID_STEP = 1e-3
 _CHUNK = 1_000_000  # grid points evaluated at once (memory stays bounded for long horizons)
+_TIE = 1e-9  # relative: margins this close to the smallest count as attaining it (leader_margin's t, axis)
 _AXES = ("phi", "theta", "psi")
 #: Why Lemma 1's ``t_max`` is not a proved bound for wu2025's controller (docs/certificate.md).
 UNPROVED_REASONS = (
@@ -71,7 +72,9 @@ def _odd_ratio(x: float) -> str | None:
 def leader_margin(problem: AttitudeProblem, t_end: float) -> dict:
     """Assumption 2's margin ``min_t min_α min(u_α − y_0α, y_0α − ℓ_α)`` on a grid of ``[0, t_end]``.
 
-    The grid has ``ceil(t_end/1e-3)`` equal steps (step ≤ :data:`LEADER_GRID_STEP`); ``guaranteed`` is
+    The grid has ``ceil(t_end/1e-3)`` equal steps (step ≤ :data:`LEADER_GRID_STEP`); ``t`` and ``axis``
+    are the first grid time, then the first axis, whose margin is within 1e-9 (relative) of the smallest
+    (so a tie is not broken by the platform's last bits of ``sin``); ``guaranteed`` is
     ``min_α min(min u_α − max y_0α, min y_0α − max ℓ_α)`` from the sinusoid sums' guaranteed
     extremes, a lower bound of the margin at every ``t ≥ 0`` (it may be ``≤ 0`` while the leader
     is inside).
@@ -84,16 +87,26 @@ def leader_margin(problem: AttitudeProblem, t_end: float) -> dict:
     (1.000562, 'phi', True, 0.001)
     """
     steps = max(1, math.ceil(t_end / LEADER_GRID_STEP - 1e-9))
-    worst, at, axis = math.inf, 0.0, 0
-    for start in range(0, steps + 1, _CHUNK):
+    axes = list(zip(problem.leader, problem.bounds.angle_lower, problem.bounds.angle_upper))
+
+    def margins(start: int) -> tuple[np.ndarray, list[np.ndarray]]:
         grid = np.arange(start, min(start + _CHUNK, steps + 1)) * (t_end / steps)
-        for k, (y0, low, up) in enumerate(zip(problem.leader, problem.bounds.angle_lower,
-                                              problem.bounds.angle_upper)):
-            y = y0(grid)
-            margin = np.minimum(up(grid) - y, y - low(grid))
-            index = int(np.argmin(margin))
-            if margin[index] < worst:
-                worst, at, axis = float(margin[index]), float(grid[index]), k
+        return grid, [np.minimum(up(grid) - y0(grid), y0(grid) - low(grid)) for y0, low, up in axes]
+
+    chunks = range(0, steps + 1, _CHUNK)
+    lowest = {start: min(float(m.min()) for m in margins(start)[1]) for start in chunks}
+    worst = min(lowest.values())
+    # where: the first grid time within 1e-9 (relative) of the smallest margin, then the first axis — not
+    # the argmin, which a tie (periodic bounds repeat a minimum on the grid) would leave to sin's last bits
+    near = worst + _TIE * abs(worst)
+    at, axis = 0.0, 0
+    for start in (c for c in chunks if lowest[c] <= near):
+        grid, ms = margins(start)
+        first = [int(np.argmax(m <= near)) if m.min() <= near else len(grid) for m in ms]
+        index = min(first)
+        if index < len(grid):
+            at, axis = float(grid[index]), first.index(index)
+            break
     guaranteed = min(min(up.minimum() - y0.maximum(), y0.minimum() - low.maximum())
                      for y0, low, up in zip(problem.leader, problem.bounds.angle_lower, problem.bounds.angle_upper))
     return {"margin": worst, "t": at, "axis": _AXES[axis], "grid_step": t_end / steps, "t_end": t_end,

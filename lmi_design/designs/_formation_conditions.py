@@ -90,14 +90,24 @@ def stated_time(C: float, D: float, m: float) -> float:
 
 
 def _closest_pair(points: np.ndarray) -> tuple[float, list[int]]:
-    """The smallest pairwise distance and its pair (1-based UGV numbers, as in li2025's Δ_i)."""
-    best, pair = math.inf, [0, 0]
-    for i in range(len(points)):
-        for j in range(i + 1, len(points)):
-            d = float(np.linalg.norm(points[i] - points[j]))
-            if d < best:
-                best, pair = d, [i + 1, j + 1]
-    return best, pair
+    """The smallest pairwise distance and its pair (1-based UGV numbers, as in li2025's Δ_i).
+
+    The pair is the first (in the order 1-2, 1-3, …) within 1e-9 (relative) of the smallest distance,
+    not the argmin: equal distances (an equilateral triangle) would be told apart by the last bits of
+    the platform's ``norm``, and the checks record the pair exactly.
+
+    Examples
+    --------
+    >>> _closest_pair(np.array([[0.0, 0.0], [1.0, 0.0], [0.5, 3 ** 0.5 / 2]]))  # the argmin would be [1, 3]
+    (0.9999999999999999, [1, 2])
+    """
+    pairs = [(i, j) for i in range(len(points)) for j in range(i + 1, len(points))]
+    if not pairs:
+        return math.inf, [0, 0]
+    distances = [float(np.linalg.norm(points[i] - points[j])) for i, j in pairs]
+    best = min(distances)
+    i, j = next(pair for pair, d in zip(pairs, distances) if d <= best + 1e-9 * best)
+    return best, [i + 1, j + 1]
 
 
 def _odd_ratio(m: float, n: float) -> dict:

@@ -280,3 +280,82 @@ def test_bipartite_float64_tf_near_tc_min_is_too_far_off_for_twelve_digits() -> 
     assert upper(analysis.settling.bound) != analysis.bounds["Tf_max"]
     assert analysis.bounds["Tf_max"] == upper_decimal(
         derived_values(spec.parameters, spec.topologies.n_followers, analysis.stated, settling=True)["Tf_max"])
+
+
+# --- ties: an index or a time named by an extremum is the first within 1e-9, not the last bits' argmin ----
+
+def _bits_noise(x, k: int) -> np.ndarray:
+    """−k, 0 or +k ulps by the argument's bits: another platform breaks ties between equal values differently."""
+    bits = np.asarray(x, dtype=np.float64).view(np.int64)
+    return k * EPS * (((bits >> 7) % 3) - 1)
+
+
+def _norm_off_by(monkeypatch, k: int) -> None:
+    exact = np.linalg.norm
+    monkeypatch.setattr(np.linalg, "norm",
+                        lambda x, *a, **kw: exact(x, *a, **kw) * (1 + float(np.sum(_bits_noise(x, k)))))
+
+
+def _sin_cos_noisy(monkeypatch, k: int) -> None:
+    for name in ("sin", "cos"):
+        exact = getattr(np, name)
+        monkeypatch.setattr(np, name, lambda x, *a, _f=exact, **kw: _f(x, *a, **kw) * (1 + _bits_noise(x, k)))
+
+
+@pytest.fixture(scope="module")
+def equilateral():
+    # the UGV offsets an equilateral triangle of side 8: float64 norms 8.0, 7.999999999999999, 7.999999999999999
+    h = 4 * 3 ** 0.5
+    config = fu.FormationUavUgvSpec().to_dict()
+    config["ugv"]["offsets"] = [[-4.0, -h / 3], [4.0, -h / 3], [0.0, 2 * h / 3]]
+    spec = fu.FormationUavUgvSpec.from_dict(config)
+    return spec, fu.design(spec)
+
+
+def test_formation_closest_pair_of_a_tie_is_the_first_pair(equilateral) -> None:
+    spec, certificate = equilateral
+    values = {c["name"]: c["value"] for c in certificate.checks}["li2025.assumption4_offsets"]["values"]
+    assert values["pair"] == [1, 2] and values["min_offset_distance"] == 7.999999999999999  # argmin: [1, 3]
+
+
+@pytest.mark.parametrize("k", ULPS)
+def test_formation_certificate_verifies_when_norm_breaks_ties_otherwise(equilateral, monkeypatch, k) -> None:
+    spec, certificate = equilateral
+    offsets = np.array(spec.problem.ugv_offsets)
+    _norm_off_by(monkeypatch, k)
+    distances = [float(np.linalg.norm(offsets[i] - offsets[j])) for i, j in ((0, 1), (0, 2), (1, 2))]
+    assert len(set(distances)) > 1  # the platform's last bits order the equal distances
+    report = verify(certificate)
+    assert report.verified, report.message
+    assert _sections(fu.design(spec)) == _sections(certificate)
+
+
+@pytest.fixture(scope="module")
+def periodic_leader():
+    # φ0 = 0.4 sin(πt) between constant bounds: the smallest margin, 0.8 at t = 1.5, 3.5, …, 19.5, repeats
+    # on the 1 ms grid, equal in exact arithmetic
+    config = at.AttitudeSelftriggeredSpec().to_dict()
+    config["leader"]["trajectory"][0] = {"constant": 0.0, "terms": [[0.4, "sin", math.pi]]}
+    config["bounds"]["angle_lower"][0] = {"constant": -1.2, "terms": []}
+    config["bounds"]["angle_upper"][0] = {"constant": 2.3, "terms": []}
+    spec = at.AttitudeSelftriggeredSpec.from_dict(config)
+    return spec, at.design(spec)
+
+
+def test_attitude_leader_margin_of_a_tie_is_at_the_first_grid_time(periodic_leader) -> None:
+    _, certificate = periodic_leader
+    leader = {c["name"]: c["value"] for c in certificate.checks}["wu2025.assumption2_leader"]["values"]
+    assert (leader["t"], leader["axis"]) == (1.5, "phi")
+
+
+@pytest.mark.parametrize("k", ULPS)
+def test_attitude_certificate_verifies_when_sin_breaks_ties_otherwise(periodic_leader, monkeypatch, k) -> None:
+    spec, certificate = periodic_leader
+    grid = np.arange(20_001) * 1e-3
+    _sin_cos_noisy(monkeypatch, k)
+    leader = spec.problem.leader[0]
+    margin = leader(grid) + 1.2
+    assert np.count_nonzero(margin == margin.min()) < 10  # the last bits now order the ten equal minima
+    report = verify(certificate)
+    assert report.verified, report.message
+    assert _sections(at.design(spec)) == _sections(certificate)
