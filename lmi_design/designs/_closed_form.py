@@ -13,12 +13,18 @@ they have in common live here once:
   :func:`field_claims`, :func:`record_claims` and :func:`~lmi_design.designs._common.section_claims`).
 
 How stored and recomputed numbers are compared (the same code computes both, so only a different
-platform's last bit could differ, and that refutes, the safe side):
+platform's last bit could differ — and that would refute an honest certificate on another machine):
 
 * ``problem`` and ``assumptions``: exactly, as JSON, types included
   (:func:`~lmi_design.designs._common.same_json`);
 * ``gains`` and ``bounds``: exactly, as JSON text (:func:`same_text`: also ``-0.0`` is not ``0.0``):
-  a bound edited by one ulp is refuted;
+  a bound edited by one ulp is refuted.  So these sections, and ``problem`` and ``assumptions``,
+  hold no number whose last bits a platform's LAPACK or libm decides: exact rationals
+  (:func:`~lmi_design.designs._common.round_up`), decimal arithmetic, IEEE arithmetic of stated
+  numbers, or a float64 value stated rounded far coarser than its error, on its safe side
+  (:func:`~lmi_design.designs._common.round_directed`, ``lambda_min_floor``; another float only when
+  the value lies within a few ulps of a multiple of its last digit, and then refuted, the safe side).
+  tests/lmi_design/test_platform_rounding.py perturbs each platform-dependent intermediate;
 * ``estimates`` and the ``checks`` records: whole, floats to 1e-9 relative (:func:`close`), float
   recomputations of the same formulas whose last bits another platform's LAPACK, libm or SIMD
   may change (eigenvalues, powers, sines); no absolute slack, so a recomputed 0.0 accepts only 0.0;
