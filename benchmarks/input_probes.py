@@ -93,6 +93,13 @@ class Runner:
         print(f"| {case} | {what} | {code} | {wall:.2f} | {rss:.0f} | {shown.replace('|', '/')} |", flush=True)
 
 
+def _replace_line(text: str, start: str, new: str) -> str:
+    """``text`` with its first line that starts with ``start`` replaced by ``new`` (as the probe's ``sed 's/^…/'``)."""
+    lines = text.splitlines()
+    index = next(i for i, line in enumerate(lines) if line.startswith(start))
+    return "\n".join(lines[:index] + [new] + lines[index + 1:]) + "\n"
+
+
 def _forge(runner: Runner, source: Path, target: Path, edit: str) -> None:
     """Load ``source``, apply ``edit`` (Python on ``c``), recompute the digest, write ``target``."""
     runner.python(
@@ -157,9 +164,9 @@ def run_all(runner: Runner, only: set[str] | None) -> None:
         runner.record("F5", "300x300 A", runner.gains("delay-stability", "--config", str(w / "a300.toml"),
                                                       "--out", str(w / "a300.json"), "--quiet"))
         example = runner.gains("example", "bipartite-switching")[3]
-        (w / "f1e9.toml").write_text(example.replace('topologies = "kang2025"', (
+        (w / "f1e9.toml").write_text(_replace_line(example, 'topologies = "kang2025"', (
             '[topologies]\nfollowers = 1000000000\nleaders = 4\n[[topologies.topology]]\nname = "s1"\n'
-            'edges = [[1, 2, 1.0], [2, 1000000001, 1.0]]'), 1))
+            'edges = [[1, 2, 1.0], [2, 1000000001, 1.0]]')))
         runner.record("F5", "followers = 1e9", runner.gains("bipartite-switching", "--config", str(w / "f1e9.toml"),
                                                             "--out", str(w / "f1e9.json"), "--quiet"))
     if want("F6"):
@@ -240,9 +247,9 @@ def run_all(runner: Runner, only: set[str] | None) -> None:
             "sweep", str(w / "f16.toml"), "--out", str(w / "f16-out"), "--workers", "1", "--quiet"))
     if want("F17"):
         example = runner.gains("example", "bipartite-switching")[3]
-        (w / "f17.toml").write_text(example.replace('topologies = "kang2025"', (
+        (w / "f17.toml").write_text(_replace_line(example, 'topologies = "kang2025"', (
             '[topologies]\nfollowers = 2\nleaders = 1\n[[topologies.topology]]\nname = "s1"\n'
-            'edges = [[1, 2, 1e308], [2, 1, 1e308], [1, 3, 1.0], [2, 3, 1.0]]'), 1))
+            'edges = [[1, 2, 1e308], [2, 1, 1e308], [1, 3, 1.0], [2, 3, 1.0]]')))
         runner.record("F17", "edge weight 1e308", runner.gains("bipartite-switching", "--config", str(w / "f17.toml"),
                                                                "--out", str(w / "f17.json"), "--quiet"))
     if want("F18"):
