@@ -25,7 +25,7 @@ from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
-from typing import Any, Iterator, Mapping
+from typing import Any, Callable, Iterator, Mapping
 
 from stability.errors import DuplicateKeyError, LimitError, SpecError
 
@@ -274,6 +274,33 @@ def _reject_constant(token: str) -> None:
     raise SpecError("number", f"non-finite number {token} is not allowed")
 
 
+def _parse_checked(parse: Callable[[], Any], *, what: str, invalid: Callable[[ValueError], str]) -> Any:
+    """``parse()``, then :func:`check_tree` of the document, every error naming ``what`` (the one error
+    mapping of :func:`parse_json` and :func:`parse_toml`).
+
+    Too deep a nesting for the parser is the ``max_depth`` limit; a :class:`DuplicateKeyError` or
+    :class:`SpecError` (a limit of the parse hooks, or of :func:`check_tree`) keeps its class and
+    message behind ``what:``; any other ``ValueError`` (the format's own decode error) is a
+    :class:`SpecError` of ``what`` saying ``invalid(exc)``.  The order matters: both classes are
+    ``ValueError`` too.
+    """
+    try:
+        document = parse()
+    except RecursionError:
+        raise _exceeded(what, "nesting depth", "over 900", "max_depth") from None
+    except DuplicateKeyError as exc:
+        raise DuplicateKeyError(f"{what}: {exc}") from None
+    except SpecError as exc:
+        raise exc.renamed(f"{what}: {exc.field}") from None
+    except ValueError as exc:
+        raise SpecError(what, invalid(exc)) from None
+    try:
+        check_tree(document)
+    except SpecError as exc:
+        raise exc.renamed(f"{what}: {exc.field}") from None
+    return document
+
+
 def parse_json(text: str, *, what: str) -> Any:
     """Parse JSON with the limits of :func:`check_tree`, no duplicate keys and no NaN/Infinity/overflow.
 
@@ -293,23 +320,10 @@ def parse_json(text: str, *, what: str) -> Any:
     ...
     stability.errors.DuplicateKeyError: certificate: duplicate key 'a' in a JSON object (a reader that keeps the first would see another document than the digest covers)
     """
-    try:
-        # an overflowing literal (1e400) parses to inf, which check_tree then names by its path
-        document = json.loads(text, object_pairs_hook=_no_duplicates, parse_int=_parse_int,
-                              parse_constant=_reject_constant)
-    except RecursionError:
-        raise _exceeded(what, "nesting depth", "over 900", "max_depth") from None
-    except DuplicateKeyError as exc:
-        raise DuplicateKeyError(f"{what}: {exc}") from None
-    except SpecError as exc:
-        raise exc.renamed(f"{what}: {exc.field}") from None
-    except (json.JSONDecodeError, ValueError) as exc:
-        raise SpecError(what, f"not valid JSON ({exc})") from None
-    try:
-        check_tree(document)
-    except SpecError as exc:
-        raise exc.renamed(f"{what}: {exc.field}") from None
-    return document
+    # an overflowing literal (1e400) parses to inf, which check_tree then names by its path
+    return _parse_checked(lambda: json.loads(text, object_pairs_hook=_no_duplicates, parse_int=_parse_int,
+                                             parse_constant=_reject_constant),
+                          what=what, invalid=lambda exc: f"not valid JSON ({exc})")
 
 
 def parse_toml(text: str, *, what: str) -> dict:
@@ -331,19 +345,10 @@ def parse_toml(text: str, *, what: str) -> dict:
     """
     import tomllib
 
-    try:
-        # nan, inf and overflowing literals (1e400) parse to non-finite floats, which check_tree names
-        document = tomllib.loads(text)
-    except RecursionError:
-        raise _exceeded(what, "nesting depth", "over 900", "max_depth") from None
-    except SpecError as exc:
-        raise exc.renamed(f"{what}: {exc.field}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise SpecError(what, f"invalid TOML ({exc})") from None
-    except ValueError as exc:  # Python's own limit on integer digits (4300)
-        raise SpecError(what, f"invalid number ({exc})") from None
-    try:
-        check_tree(document)
-    except SpecError as exc:
-        raise exc.renamed(f"{what}: {exc.field}") from None
-    return document
+    def invalid(exc: ValueError) -> str:
+        if isinstance(exc, tomllib.TOMLDecodeError):
+            return f"invalid TOML ({exc})"
+        return f"invalid number ({exc})"  # Python's own limit on integer digits (4300)
+
+    # nan, inf and overflowing literals (1e400) parse to non-finite floats, which check_tree names
+    return _parse_checked(lambda: tomllib.loads(text), what=what, invalid=invalid)
