@@ -1,7 +1,7 @@
-"""Shared fixtures: the zhou2025 example graph as read (docs/reconstruction/zhou2025.md), and the
-forger of the closed-certificate tests (``forge``, tests/lmi_design/test_closed_*.py)."""
+"""Shared fixtures: the zhou2025 example graph as read (docs/reconstruction/zhou2025.md).
 
-from typing import Any, Callable
+The forged certificates of the closed-certificate tests (tests/lmi_design/test_closed_*.py), and the
+checks those tests share, are in tests/lmi_design/closed_forgery.py."""
 
 import numpy as np
 import pytest
@@ -38,50 +38,3 @@ def zhou2025_laplacian() -> tuple[np.ndarray, np.ndarray]:
 def zhou2025_network() -> Network:
     """The paper's 8-follower / 3-leader graph."""
     return paper_network()
-
-
-class Forger:
-    """Forged copies of a certificate, as an attacker makes them: an edit of the content, the digest
-    recomputed the project's way (:func:`lmi_design.certificate.compute_digest`), then built the way
-    a reader does (:meth:`through_schema`) or directly, bypassing the schemas (:meth:`verify_direct`)."""
-
-    @staticmethod
-    def content(certificate: Any, edit: Callable[[dict], Any]) -> dict:
-        from lmi_design.certificate import compute_digest
-
-        content = certificate.to_dict()
-        edit(content)
-        content["digest"] = compute_digest(content)
-        return content
-
-    @staticmethod
-    def refused_by_schema(content: dict) -> str:
-        """The message of the :class:`~stability.errors.UntrustedCertificateError` the schemas raise."""
-        from lmi_design.certificate import Certificate
-        from stability.errors import UntrustedCertificateError
-
-        with pytest.raises(UntrustedCertificateError) as info:
-            Certificate.from_dict(content)
-        return str(info.value)
-
-    @staticmethod
-    def through_schema(content: dict) -> Any:
-        """``verify`` of the certificate built by :meth:`Certificate.from_dict` (the schemas accept it)."""
-        from lmi_design.certificate import Certificate
-        from lmi_design.verify import verify
-
-        return verify(Certificate.from_dict(content))
-
-    @staticmethod
-    def verify_direct(content: dict) -> Any:
-        """``verify`` of the certificate built with the ``Certificate(...)`` constructor (no schema)."""
-        from lmi_design.certificate import Certificate
-        from lmi_design.verify import verify
-
-        return verify(Certificate(**content))
-
-
-@pytest.fixture(scope="session")
-def forge() -> Forger:
-    """:class:`Forger`: forged certificates built through the schemas and around them."""
-    return Forger()
