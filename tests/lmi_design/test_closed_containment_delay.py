@@ -10,19 +10,24 @@ constructor, which bypasses the schemas (verify refutes it, naming the key).
 from __future__ import annotations
 
 import copy
-import json
 import math
+import sys
 import tomllib
+from pathlib import Path
 from typing import Any, Callable
 
 import pytest
 
-from lmi_design.certificate import Certificate, compute_digest, write_certificate
-from lmi_design.cli import main
+from lmi_design.certificate import Certificate
 from lmi_design.designs.containment_delay import STATED_CONSTANTS, ContainmentDelaySpec, design, draft_certificate
 from lmi_design.registry import example_text, get_design
 from lmi_design.verify import verify
-from stability.errors import UntrustedCertificateError
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from closed_forgery import (added_check, assert_refuted, assert_untrusted, bound_one_ulp_lower_refuted,  # noqa: E402
+                            edited_entry_refuted, extra_key_in_section_refused, f1_through_the_cli, forged,
+                            refused_both_ways, relabelled_refused, set_at, verifies_and_reads_back,
+                            well_formed_extra_check_refuted)
 
 SMALL = {
     "system": {"A": [[-1.0, 0.5], [-0.5, -1.0]], "B": [[1.0], [2.0]], "C": [[1.0, 1.0]],
@@ -63,27 +68,10 @@ def certificate(certificates) -> Certificate:
     return certificates["blocks"]
 
 
-def forge(certificate: Certificate, edit: Callable[[dict], Any]) -> dict:
-    """The certificate's content after ``edit``, with its digest recomputed."""
-    content = certificate.to_dict()
-    edit(content)
-    content["digest"] = compute_digest(content)
-    return content
-
-
-def refuted(content: dict) -> str:
-    """Build ``content`` bypassing the schemas; verify must refute it. Returns its message."""
-    report = verify(Certificate(**content))
-    assert report.verdict.value == "REFUTED", report.message
-    return report.message
-
-
 @pytest.mark.parametrize("name", CONFIGS)
 def test_every_kind_of_certificate_verifies_and_fits_the_schema(certificates, name: str) -> None:
     certificate = certificates[name]
-    report = verify(certificate)
-    assert report.verified, report.message
-    assert Certificate.from_dict(json.loads(json.dumps(certificate.to_dict()))) == certificate
+    report = verifies_and_reads_back(certificate)
     names = [c["name"] for c in certificate.checks]
     assert names == [c.name for c in report.conditions] + ["guarantee"]  # P>rho and transient included
     assert all(set(c) == {"name", "verdict", "meaning"} for c in certificate.checks[:-1])
@@ -128,22 +116,14 @@ _EXTRA: dict[str, tuple[Callable[[dict], Any], str]] = {
 
 @pytest.mark.parametrize("section", _EXTRA)
 def test_an_extra_key_is_refused_by_the_schema_and_refuted_by_verify(certificate, section: str) -> None:
-    edit, named = _EXTRA[section]
-    content = forge(certificate, edit)
-    with pytest.raises(UntrustedCertificateError) as info:
-        Certificate.from_dict(content)
-    key = {"checks": "proved", "assumptions": "proved"}.get(section, named.rsplit(".", 1)[-1])
-    assert key in str(info.value)
-    assert named in refuted(content)
+    extra_key_in_section_refused(certificate, section, *_EXTRA[section])
 
 
 @pytest.mark.parametrize("verdict", ["VERIFIED", "PASS", "INFO"])
 def test_a_made_up_check_entry_is_refused_and_refuted(certificate, verdict: str) -> None:
-    content = forge(certificate, lambda c: c["checks"].append(
+    content = forged(certificate, added_check(
         {"name": "robustness.max_delay", "value": 99.0, "verdict": verdict, "meaning": "made up, never checked"}))
-    with pytest.raises(UntrustedCertificateError, match="checks"):
-        Certificate.from_dict(content)
-    assert "checks.robustness.max_delay" in refuted(content)
+    refused_both_ways(content, "checks", "checks.robustness.max_delay")
 
 
 @pytest.mark.parametrize("entry", [
@@ -152,10 +132,7 @@ def test_a_made_up_check_entry_is_refused_and_refuted(certificate, verdict: str)
     {"name": "guarantee", "verdict": "INFO", "value": "‖β(t)‖ → 0", "meaning": "a second guarantee"},
 ])
 def test_a_well_formed_extra_check_entry_is_refuted(certificates, entry: dict) -> None:
-    content = forge(certificates["full, full multiplier"], lambda c: c["checks"].append(dict(entry)))
-    Certificate.from_dict(content)  # the schema admits the shape and the name; only verify can tell
-    message = refuted(content)
-    assert f"checks.{entry['name']}" in message or f"{entry['name']!r}: repeated" in message
+    well_formed_extra_check_refuted(certificates["full, full multiplier"], entry)
 
 
 @pytest.mark.parametrize(("edit", "named", "well_formed"), [
@@ -169,26 +146,18 @@ def test_a_well_formed_extra_check_entry_is_refuted(certificates, entry: dict) -
      "checks.synthesis", False),  # where version 1.0 kept the history
 ])
 def test_an_edited_check_entry_is_refuted(certificate, edit, named: str, well_formed: bool) -> None:
-    content = forge(certificate, edit)
-    if well_formed:
-        Certificate.from_dict(content)
-    else:
-        with pytest.raises(UntrustedCertificateError, match="checks"):
-            Certificate.from_dict(content)
-    assert named in refuted(content)
+    edited_entry_refuted(certificate, edit, named, well_formed)
 
 
 @pytest.mark.parametrize("key", ["transient_gain", "ultimate_gain", "radius_per_leader_spread", "containment_radius"])
 def test_a_bound_one_ulp_smaller_is_refuted(certificate, key: str) -> None:
-    content = forge(certificate, lambda c: c["bounds"].update({key: math.nextafter(c["bounds"][key], 0.0)}))
-    Certificate.from_dict(content)  # well-formed
-    assert f"bounds.{key}" in refuted(content)
+    bound_one_ulp_lower_refuted(certificate, key)
 
 
 @pytest.mark.parametrize(("key", "value"), [("tau2", math.nextafter(0.1, 1.0)), ("tau1", 0.2),
                                             ("decay_rate", math.nextafter(0.02, 1.0))])
 def test_a_restated_parameter_must_be_the_problems(certificate, key: str, value: float) -> None:
-    assert f"bounds.{key}" in refuted(forge(certificate, lambda c: c["bounds"].update({key: value})))
+    assert_refuted(forged(certificate, lambda c: c["bounds"].update({key: value})), f"bounds.{key}")
 
 
 def test_the_stated_constants_are_proved_by_their_conditions(certificate) -> None:
@@ -197,82 +166,56 @@ def test_the_stated_constants_are_proved_by_their_conditions(certificate) -> Non
     for key, condition in STATED_CONSTANTS.items():
         assert claims[f"bounds.{key}"]["recomputed"] == f"proved by the condition {condition}"
     # ρ above λmin(P): the floor's condition fails; c below λmax(P + Σ h S): the ceiling's fails
-    assert "P>rho" in refuted(forge(certificate, lambda c: c["bounds"].update(
-        lyapunov_floor=c["bounds"]["lyapunov_floor"] * 2)))
-    assert "transient" in refuted(forge(certificate, lambda c: c["bounds"].update(
-        transient_constant=c["bounds"]["transient_constant"] / 2)))
+    assert_refuted(forged(certificate, lambda c: c["bounds"].update(
+        lyapunov_floor=c["bounds"]["lyapunov_floor"] * 2)), "P>rho")
+    assert_refuted(forged(certificate, lambda c: c["bounds"].update(
+        transient_constant=c["bounds"]["transient_constant"] / 2)), "transient")
     for bad in (0.0, -1.0, 1, "1.0", None):
-        content = forge(certificate, lambda c: c["bounds"].update(lyapunov_floor=bad))
-        assert "bounds.lyapunov_floor" in refuted(content)
+        content = forged(certificate, set_at(("bounds", "lyapunov_floor"), bad))
+        assert_refuted(content, "bounds.lyapunov_floor")
         if bad != 1:  # JSON cannot tell 1 from 1.0; verify wants the float the design writes
-            with pytest.raises(UntrustedCertificateError, match="lyapunov_floor"):
-                Certificate.from_dict(content)
+            assert_untrusted(content, "lyapunov_floor")
 
 
 def test_gains_are_the_decisions(certificate) -> None:
     def bump(content: dict, section: str) -> None:
         content[section]["G1"][0][0] = 0.01
 
-    assert "gains.G1" in refuted(forge(certificate, lambda c: bump(c, "gains")))
-    assert "gains.G1" in refuted(forge(certificate, lambda c: bump(c, "decision")))
+    assert_refuted(forged(certificate, lambda c: bump(c, "gains")), "gains.G1")
+    assert_refuted(forged(certificate, lambda c: bump(c, "decision")), "gains.G1")
 
 
 @pytest.mark.parametrize("other", ["delay-stability", "bipartite-switching"])
 def test_relabelled_as_another_design_is_refused_or_refuted(certificate, other: str) -> None:
-    content = forge(certificate, lambda c: c.update(design=other))
-    with pytest.raises(UntrustedCertificateError):
-        Certificate.from_dict(content)
-    refuted(content)
+    relabelled_refused(certificate, other, by_schema=True)
 
 
 @pytest.mark.parametrize("entry", [True, "0", None])
 @pytest.mark.parametrize("matrix", [("system", "A"), ("uncertainty", "E")])
 def test_a_non_number_in_a_problem_matrix_is_refused_and_refuted(certificate, entry, matrix) -> None:
     section, name = matrix
-    content = forge(certificate, lambda c: c["problem"][section][name][0].__setitem__(1, entry))
-    with pytest.raises(UntrustedCertificateError, match=rf"problem\.{section}\.{name}"):
-        Certificate.from_dict(content)
-    assert f"{section}.{name}" in refuted(content)
+    content = forged(certificate, set_at(("problem", section, name, 0, 1), entry))
+    refused_both_ways(content, f"problem.{section}.{name}", f"{section}.{name}")
 
 
 def test_a_retyped_problem_number_is_refuted(certificate) -> None:
-    content = forge(certificate, lambda c: c["problem"]["network"].update(followers=2.0))
-    assert "problem" in refuted(content)
+    content = forged(certificate, lambda c: c["problem"]["network"].update(followers=2.0))
+    assert_refuted(content, "problem")
 
 
 @pytest.mark.parametrize("where", ["bounds", "gains", "checks"])
 def test_probe_f1_through_the_cli(certificate, tmp_path, capsys, where: str) -> None:
     # ../shared/probes/scripts/forge_extra.py, then design-gains verify
-    source = write_certificate(certificate, tmp_path / "cert.json")
-    content = json.loads(source.read_text())
-    extra = {"bounds": "max_delay_claimed", "gains": "K_extra", "checks": "robustness.max_delay"}[where]
-    if where == "bounds":
-        content["bounds"][extra] = 99.0
-    elif where == "gains":
-        content["gains"][extra] = [[1.0e6, 0.0], [0.0, 1.0e6]]
-    else:
-        content["checks"].append({"name": extra, "value": 99.0, "verdict": "VERIFIED",
-                                  "meaning": "made-up, never checked"})
-    content["digest"] = compute_digest(content)
-    forged = tmp_path / "forged.json"
-    forged.write_text(json.dumps(content, indent=2))
-    assert main(["verify", str(source)]) == 0
-    capsys.readouterr()
-    assert main(["verify", str(forged)]) == 1
-    out = capsys.readouterr()
-    assert "REFUTED" in out.out + out.err and extra in out.out + out.err
+    f1_through_the_cli(certificate, tmp_path, capsys, where)
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("example", sorted(get_design("containment-delay").examples))
 def test_the_embedded_examples_are_closed(example: str) -> None:
     certificate = design(ContainmentDelaySpec.from_dict(tomllib.loads(example_text("containment-delay", example))))
-    assert verify(certificate).verified
-    Certificate.from_dict(json.loads(json.dumps(certificate.to_dict())))
-    content = forge(certificate, lambda c: c["bounds"].update(max_delay_claimed=99.0))
-    with pytest.raises(UntrustedCertificateError, match="bounds.max_delay_claimed"):
-        Certificate.from_dict(content)
-    assert "bounds.max_delay_claimed" in refuted(content)
+    verifies_and_reads_back(certificate)
+    content = forged(certificate, lambda c: c["bounds"].update(max_delay_claimed=99.0))
+    refused_both_ways(content, "bounds.max_delay_claimed", "bounds.max_delay_claimed")
 
 
 def test_a_kept_decision_is_reissued_for_another_problem(certificate) -> None:

@@ -10,19 +10,23 @@ through ``design-gains verify``.
 from __future__ import annotations
 
 import copy
-import json
 import math
+import sys
 import tomllib
+from pathlib import Path
 from typing import Any, Callable
 
 import pytest
 
-from lmi_design.certificate import Certificate, compute_digest, write_certificate
-from lmi_design.cli import main
+from lmi_design.certificate import Certificate
 from lmi_design.designs.delay_stability import MARGIN_CHECK, SCAN_REASON, DelayStabilitySpec, design, draft_certificate
 from lmi_design.registry import example_text
 from lmi_design.verify import verify
-from stability.errors import UntrustedCertificateError
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from closed_forgery import (added_check, assert_refuted, check_entry, edited_entry_refuted,  # noqa: E402
+                            extra_key_in_section_refused, f1_through_the_cli, forged, refused_both_ways,
+                            relabelled_refused, set_at, verifies_and_reads_back, well_formed_extra_check_refuted)
 
 A = [[-2.0, 0.0], [0.0, -0.9]]
 AD = [[-1.0, 0.0], [-1.0, -1.0]]
@@ -55,27 +59,10 @@ def certificate(certificates) -> Certificate:
     return certificates["example"]
 
 
-def forge(certificate: Certificate, edit: Callable[[dict], Any]) -> dict:
-    """The certificate's content after ``edit``, with its digest recomputed."""
-    content = certificate.to_dict()
-    edit(content)
-    content["digest"] = compute_digest(content)
-    return content
-
-
-def refuted(content: dict) -> str:
-    """Build ``content`` bypassing the schemas; verify must refute it. Returns its message."""
-    report = verify(Certificate(**content))
-    assert report.verdict.value == "REFUTED", report.message
-    return report.message
-
-
 @pytest.mark.parametrize("name", CONFIGS)
 def test_every_kind_of_certificate_verifies_and_fits_the_schema(certificates, name: str) -> None:
     certificate = certificates[name]
-    report = verify(certificate)
-    assert report.verified, report.message
-    assert Certificate.from_dict(json.loads(json.dumps(certificate.to_dict()))) == certificate
+    report = verifies_and_reads_back(certificate)
     # residuals are the solver's report; every condition's entry is exactly name, verdict, meaning
     assert all(set(c) == {"name", "verdict", "meaning"} for c in certificate.checks if c["name"] != MARGIN_CHECK)
     assert set(certificate.solver["residuals"]) == {c.name for c in report.conditions}
@@ -111,22 +98,14 @@ _EXTRA: dict[str, tuple[Callable[[dict], Any], str]] = {
 
 @pytest.mark.parametrize("section", _EXTRA)
 def test_an_extra_key_is_refused_by_the_schema_and_refuted_by_verify(certificate, section: str) -> None:
-    edit, named = _EXTRA[section]
-    content = forge(certificate, edit)
-    with pytest.raises(UntrustedCertificateError) as info:
-        Certificate.from_dict(content)
-    key = {"checks": "proved", "assumptions": "proved"}.get(section, named.rsplit(".", 1)[-1])
-    assert key in str(info.value)
-    assert named in refuted(content)
+    extra_key_in_section_refused(certificate, section, *_EXTRA[section])
 
 
 @pytest.mark.parametrize("verdict", ["VERIFIED", "PASS"])
 def test_a_made_up_check_entry_is_refused_and_refuted(certificate, verdict: str) -> None:
-    content = forge(certificate, lambda c: c["checks"].append(
+    content = forged(certificate, added_check(
         {"name": "robustness.max_delay", "value": 99.0, "verdict": verdict, "meaning": "made up, never checked"}))
-    with pytest.raises(UntrustedCertificateError, match="checks"):
-        Certificate.from_dict(content)
-    assert "checks.robustness.max_delay" in refuted(content)
+    refused_both_ways(content, "checks", "checks.robustness.max_delay")
 
 
 @pytest.mark.parametrize("entry", [
@@ -137,10 +116,7 @@ def test_a_made_up_check_entry_is_refused_and_refuted(certificate, verdict: str)
 @pytest.mark.parametrize("which", ["example", "two delays"])
 def test_a_well_formed_extra_check_entry_is_refuted(certificates, entry: dict, which: str) -> None:
     # the schema admits these shapes and names; only verify can tell that nothing proves them
-    content = forge(certificates[which], lambda c: c["checks"].append(dict(entry)))
-    Certificate.from_dict(content)
-    message = refuted(content)
-    assert f"checks.{entry['name']}" in message or f"{entry['name']!r}: repeated" in message
+    well_formed_extra_check_refuted(certificates[which], entry)
 
 
 @pytest.mark.parametrize(("edit", "named", "well_formed"), [
@@ -156,90 +132,61 @@ def test_a_well_formed_extra_check_entry_is_refuted(certificates, entry: dict, w
      "estimates.exact_delay_margin", True),
 ])
 def test_an_edited_check_entry_is_refuted(certificate, edit, named: str, well_formed: bool) -> None:
-    content = forge(certificate, edit)
-    if well_formed:
-        Certificate.from_dict(content)
-    else:
-        with pytest.raises(UntrustedCertificateError, match="checks"):
-            Certificate.from_dict(content)
-    assert named in refuted(content)
+    edited_entry_refuted(certificate, edit, named, well_formed)
 
 
 def _margin(content: dict) -> dict:
-    return next(c for c in content["checks"] if c["name"] == MARGIN_CHECK)
+    return check_entry(content, MARGIN_CHECK)
 
 
 def test_the_margin_compares_to_1e9_relative_and_everything_else_exactly(certificate) -> None:
     # the exact margin comes from eigenvalue solvers: another platform's last bits say the same
-    content = forge(certificate, lambda c: _margin(c)["value"].update(
+    content = forged(certificate, lambda c: _margin(c)["value"].update(
         exact=math.nextafter(_margin(c)["value"]["exact"], math.inf)))
     assert verify(Certificate(**content)).verified
-    content = forge(certificate, lambda c: _margin(c)["value"].update(exact=6))  # an integer: not what is written
-    assert MARGIN_CHECK in refuted(content)
+    content = forged(certificate, lambda c: _margin(c)["value"].update(exact=6))  # an integer: not what is written
+    assert_refuted(content, MARGIN_CHECK)
 
 
 def test_the_estimate_without_number_is_recomputed_whole(certificates) -> None:
-    content = forge(certificates["two delays"], lambda c: c["estimates"]["exact_delay_margin"].update(
+    content = forged(certificates["two delays"], lambda c: c["estimates"]["exact_delay_margin"].update(
         reason="measured 9.0 by hand"))
-    assert "estimates.exact_delay_margin" in refuted(content)
-    content = forge(certificates["two delays"], lambda c: c["estimates"].clear())
-    assert "estimates.exact_delay_margin" in refuted(content)
+    assert_refuted(content, "estimates.exact_delay_margin")
+    content = forged(certificates["two delays"], lambda c: c["estimates"].clear())
+    assert_refuted(content, "estimates.exact_delay_margin")
 
 
 def test_a_bound_one_ulp_larger_is_refuted(certificate) -> None:
-    content = forge(certificate, lambda c: c["bounds"].update(certified_delay=[math.nextafter(4.0, math.inf)]))
+    content = forged(certificate, lambda c: c["bounds"].update(certified_delay=[math.nextafter(4.0, math.inf)]))
     Certificate.from_dict(content)  # well-formed
-    assert "bounds.certified_delay" in refuted(content)
+    assert_refuted(content, "bounds.certified_delay")
     # the assumption restating the delays is recomputed whole as well
-    content = forge(certificate, lambda c: c["assumptions"][0].update(value=[math.nextafter(4.0, math.inf)]))
-    assert "assumptions" in refuted(content)
+    content = forged(certificate, lambda c: c["assumptions"][0].update(value=[math.nextafter(4.0, math.inf)]))
+    assert_refuted(content, "assumptions")
 
 
 @pytest.mark.parametrize("other", ["containment-delay", "bipartite-switching", "no-such-design"])
 def test_relabelled_as_another_design_is_refused_or_refuted(certificate, other: str) -> None:
-    content = forge(certificate, lambda c: c.update(design=other))
-    with pytest.raises(UntrustedCertificateError):
-        Certificate.from_dict(content)
-    refuted(content)
+    relabelled_refused(certificate, other, by_schema=True)
 
 
 @pytest.mark.parametrize("entry", [True, "0", None, [0.0]])
 def test_a_non_number_in_a_problem_matrix_is_refused_and_refuted(certificate, entry) -> None:
-    content = forge(certificate, lambda c: c["problem"]["system"]["A"][0].__setitem__(1, entry))
-    with pytest.raises(UntrustedCertificateError, match=r"problem\.system\.A"):
-        Certificate.from_dict(content)
-    assert "system.A[0][1]" in refuted(content)
+    content = forged(certificate, set_at(("problem", "system", "A", 0, 1), entry))
+    refused_both_ways(content, "problem.system.A", "system.A[0][1]")
 
 
 def test_a_retyped_problem_number_is_refuted(certificate) -> None:
     # an integer where the design writes a float: the problem is compared as JSON, types included
-    content = forge(certificate, lambda c: c["problem"]["system"]["A"][0].__setitem__(1, 0))
+    content = forged(certificate, lambda c: c["problem"]["system"]["A"][0].__setitem__(1, 0))
     Certificate.from_dict(content)  # a number: the schema cannot tell
-    assert "problem" in refuted(content)
+    assert_refuted(content, "problem")
 
 
 @pytest.mark.parametrize("where", ["bounds", "gains", "checks"])
 def test_probe_f1_through_the_cli(certificate, tmp_path, capsys, where: str) -> None:
     # ../shared/probes/scripts/forge_extra.py, then design-gains verify
-    source = write_certificate(certificate, tmp_path / "cert.json")
-    content = json.loads(source.read_text())
-    if where == "bounds":
-        content["bounds"]["max_delay_claimed"] = 99.0
-    elif where == "gains":
-        content["gains"]["K_extra"] = [[1.0e6, 0.0], [0.0, 1.0e6]]
-    else:
-        content["checks"].append({"name": "robustness.max_delay", "value": 99.0, "verdict": "VERIFIED",
-                                  "meaning": "made-up, never checked"})
-    content["digest"] = compute_digest(content)
-    forged = tmp_path / "forged.json"
-    forged.write_text(json.dumps(content, indent=2))
-    assert main(["verify", str(source)]) == 0
-    capsys.readouterr()
-    assert main(["verify", str(forged)]) == 1
-    out = capsys.readouterr()
-    assert "REFUTED" in out.out + out.err
-    assert {"bounds": "max_delay_claimed", "gains": "K_extra", "checks": "robustness.max_delay"}[where] in \
-        out.out + out.err
+    f1_through_the_cli(certificate, tmp_path, capsys, where)
 
 
 def test_the_simulation_reads_the_margin_from_its_check(certificate) -> None:
@@ -261,4 +208,4 @@ def test_a_kept_decision_is_reissued_for_another_problem(certificate) -> None:
     assert _margin(reissued.to_dict())["value"]["exact"] != _margin(certificate.to_dict())["value"]["exact"]
     # keeping the base's sections instead leaves a stale reference, which verify refutes
     stale = certificate.replace(problem=spec.to_dict())
-    assert MARGIN_CHECK in refuted(stale.to_dict())
+    assert_refuted(stale.to_dict(), MARGIN_CHECK)
