@@ -66,6 +66,12 @@ def xiong2025_observer_rate(alpha: float, beta: float, lambda_min: float, n_foll
     gives ``V̇ ≤ -ε V^{1-1/(2μ)} - ε V^{1+1/(2μ)}``; larger gains only help, so
     ``ε = min(α(2λ)^{1-1/(2μ)}, β N^{-1/(2μ)} (2λ)^{1+1/(2μ)})``.
 
+    ``ε`` is increasing in ``λ``: for ``μ ≥ 1`` both exponents, ``1 - 1/(2μ) ∈ [1/2, 1)`` and
+    ``1 + 1/(2μ) ∈ (1, 3/2]``, are positive, as are ``α`` and ``β N^{-1/(2μ)}``.  So
+    ``lambda_min`` may be any lower bound of ``λ_min(L + B)`` (``ξᵀξ ≥ 2λV`` holds for every
+    ``λ ≤ λ_min``): the ε it gives is a lower bound of the one at the exact ``λ_min`` — the safe
+    side, which the ``consensus-asde`` design uses with its stated, rounded-down ``λ_min``.
+
     Parameters
     ----------
     alpha, beta : float

@@ -185,8 +185,8 @@ def round_directed(value: float, up: bool, *, digits: int, pad: float, scale: fl
 
     Examples
     --------
-    >>> round_directed(18.77518978, True, digits=6, pad=1e-9), round_directed(1.00396087, False, digits=6, pad=1e-9)
-    (18.7752, 1.00396)
+    >>> round_directed(18.77531914, True, digits=6, pad=1e-9), round_directed(1.00395396, False, digits=6, pad=1e-9)
+    (18.7754, 1.00395)
     >>> round_directed(2.0, True, digits=6, pad=1e-9), round_directed(0.0, False, digits=6, pad=1e-9)
     (2.00001, 0.0)
     """

@@ -196,7 +196,9 @@ def certificate_assumptions(analysis: ConsensusAnalysis) -> list:
          "statement": "no matrix conditions and no solver: the conditions are evaluated in float64 and every "
                       "stated bound (T_o, epsilon, lambda_min) is its float64 value padded by 1e-9 (lambda_min: "
                       "by 1e-9·λmax(L + B)) and rounded to 6 significant digits on the safe side (rates down, "
-                      "times up); the raised observer gains divide by the stated lambda_min (γ_k = margin·need_k/"
+                      "times up), epsilon and T_o evaluated at the stated lambda_min (ε increases with λ, so a "
+                      "lower bound of λmin(L + B) gives a lower ε and a higher T_o, whatever the eigensolver's "
+                      "error); the raised observer gains divide by the stated lambda_min (γ_k = margin·need_k/"
                       "lambda_min, rounded up by it), so no gain depends on the platform's eigensolver; the "
                       "estimates are float64 values"},
     ]

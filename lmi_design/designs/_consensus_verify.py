@@ -14,6 +14,21 @@ the design rule also divides by);
 ``epsilon ≤ ε = min_k min(α_k(2λ)^(1−1/(2μ)), β_k N^(−1/(2μ))(2λ)^(1+1/(2μ)))`` (Theorem 1);
 ``T_o ≥ nμπ/ε``.
 
+``ε`` and ``T_o`` are evaluated at ``λ = `` the stated ``lambda_min``, not at the float64
+``eigvalsh`` value (:func:`stated_bounds`).  Why: ``eigvalsh``'s error is about ``n·eps·λmax``, so
+relative to ``λmin`` it is ``n·eps·λmax/λmin`` — above the 1e-9 pad of ``ε`` once
+``n·λmax/λmin`` exceeds about 4.5e6 (a follower pinned with weight 3e-8 on a chain), and then the
+float ``λ``, and so ``ε``, may exceed the exact value by more than the pad: a stated ``epsilon``
+above the true ``ε``, a ``T_o`` below the true ``nμπ/ε``.  The stated ``lambda_min`` is a lower
+bound of ``λmin(L + B)`` on every platform, and ``ε`` is increasing in ``λ``: with ``μ ≥ 1`` (the
+theorem's reading, enforced) both exponents ``1 − 1/(2μ) ∈ [1/2, 1)`` and ``1 + 1/(2μ) ∈ (1, 3/2]``
+are positive and the coefficients ``α_k``, ``β_k N^(−1/(2μ))`` are positive, so each term, and the
+minimum over them, increases with ``λ``.  Hence ``ε(lambda_min) ≤ ε(λmin(L + B))`` — the safe side,
+exactly, for every graph — and ``T_o = nμπ/ε`` at it is above the true one; the pad (relative to
+``ε`` and ``T_o``, for the float64 evaluation of these few operations at a given ``λ``) and the
+directed rounding come on top.  It also makes ``ε`` and ``T_o`` functions of stated numbers only:
+no last bit of the platform's eigensolver reaches them.
+
 **estimates** — numbers that are *not* bounds (:data:`ESTIMATE_REASONS`), their float64 values:
 Theorem 3's ``T_ic_minus_T_ob = 2/(ζ(μ2−1)) + 2/(η·θ(1−μ1))``, ``θ = 2^((1+μ1)/2) − 1`` (31) — the
 time to reach a residual set that grows with ``B_j = sup|ẋ_jd|``, which may be infinite — and its
@@ -41,8 +56,6 @@ from __future__ import annotations
 
 from typing import Mapping
 
-import numpy as np
-
 from lmi_design.certificate import Certificate
 from lmi_design.conditions import ConditionSet
 from lmi_design.designs._closed_form import sections_claims
@@ -52,9 +65,10 @@ from lmi_design.registry import Claim, Rebuilt
 from stability.network import Network
 from stability.settling import xiong2025_observer_rate, xiong2025_observer_time, xiong2025_tracking_time
 from stability.xiong2025_conditions import xiong2025_bounds
-from stability.xiong2025_example import Xiong2025Parameters, leader_gain_matrix
+from stability.xiong2025_example import Xiong2025Parameters
 
-__all__ = ["BOUND_KEYS", "STATED", "ESTIMATE_KEYS", "ESTIMATE_REASONS", "DIGITS", "stated_numbers", "rebuild"]
+__all__ = ["BOUND_KEYS", "STATED", "ESTIMATE_KEYS", "ESTIMATE_REASONS", "DIGITS", "stated_bounds", "stated_numbers",
+           "rebuild"]
 
 #: Significant digits of the stated bounds.
 DIGITS = 6
@@ -90,20 +104,34 @@ def _directed(value: float, up: bool) -> float:
 
     Examples
     --------
-    >>> _directed(18.77518978, True), _directed(1.00396087, False)
-    (18.7752, 1.00396)
+    >>> _directed(18.775319139848506, True), _directed(1.0039539557829775, False)
+    (18.7754, 1.00395)
     """
     return round_directed(value, up, digits=DIGITS, pad=_PAD)
 
 
-def _stated(key: str, network: Network, p: Xiong2025Parameters) -> float:
-    """Bound ``key`` as stated (module docstring): ``lambda_min`` by
-    :func:`~lmi_design.designs._consensus_spec.stated_lambda_min`, the others from their float64 value."""
-    if key == "lambda_min":
-        return stated_lambda_min(network)
-    lam = float(np.linalg.eigvalsh(leader_gain_matrix(network))[0])
+def stated_bounds(network: Network, params: Xiong2025Parameters) -> dict:
+    """The certificate's ``bounds`` (module docstring): ``lambda_min`` by
+    :func:`~lmi_design.designs._consensus_spec.stated_lambda_min`; ``epsilon`` and ``T_o`` from Theorem
+    1's closed form evaluated at that stated ``lambda_min`` (never at the float64 ``eigvalsh`` value),
+    then padded and rounded, ``epsilon`` down and ``T_o`` up.
+
+    ``ε`` is increasing in ``λ`` for ``μ ≥ 1`` (both exponents ``1 ∓ 1/(2μ)`` are positive, the
+    coefficients ``α_k``, ``β_k N^(−1/(2μ))`` too), so at a lower bound of ``λmin(L + B)`` it is a
+    lower bound of the theorem's ``ε``, and ``T_o = nμπ/ε`` an upper bound of its ``T_o``, however
+    badly conditioned ``L + B`` is.
+
+    Examples
+    --------
+    >>> from stability.xiong2025_example import XIONG2025_NETWORK, XIONG2025_PARAMETERS
+    >>> stated_bounds(XIONG2025_NETWORK, XIONG2025_PARAMETERS)
+    {'T_o': 18.7754, 'epsilon': 1.00395, 'lambda_min': 0.133801}
+    """
+    p = params
+    lam = stated_lambda_min(network)
     eps = min(xiong2025_observer_rate(a, b, lam, network.n_followers, p.mu) for a, b in zip(p.alpha, p.beta))
-    return _directed(eps if key == "epsilon" else xiong2025_observer_time(p.n, p.mu, eps).bound, STATED[key] == "up")
+    values = {"T_o": xiong2025_observer_time(p.n, p.mu, eps).bound, "epsilon": eps}
+    return {key: lam if key == "lambda_min" else _directed(values[key], STATED[key] == "up") for key in STATED}
 
 
 def stated_numbers(network: Network, params: Xiong2025Parameters) -> tuple[dict, dict, dict]:
@@ -126,12 +154,12 @@ def stated_numbers(network: Network, params: Xiong2025Parameters) -> tuple[dict,
     >>> from stability.xiong2025_example import XIONG2025_NETWORK, XIONG2025_PARAMETERS
     >>> bounds, estimates, formula = stated_numbers(XIONG2025_NETWORK, XIONG2025_PARAMETERS)
     >>> bounds
-    {'T_o': 18.7752, 'epsilon': 1.00396, 'lambda_min': 0.133801}
+    {'T_o': 18.7754, 'epsilon': 1.00395, 'lambda_min': 0.133801}
     >>> round(estimates["T_ic_minus_T_ob"]["value"], 3), round(estimates["T_ob"]["value"], 1), formula["proved"]
     (109.049, 9928.5, False)
     """
     b = xiong2025_bounds(network, params)
-    bounds = {key: _stated(key, network, params) for key in STATED}
+    bounds = stated_bounds(network, params)
     p = params
     tail = xiong2025_tracking_time(p.eta, p.zeta, p.mu1, p.mu2, 0.0, 0.0).bound
     values = {"T_ic_minus_T_ob": tail, "eta": p.eta, "zeta": p.zeta, "T_ob": b.T_ob, "T_ic": max(b.T_ic), "T": b.T}
@@ -171,6 +199,7 @@ def rebuild(certificate: Certificate) -> Rebuilt:
         hypotheses="every required condition of xiong2025 Theorems 1-3",
         gains="the design rule (problem.observer_gains, margin) applied to problem, Theorem 1's minimum taken with "
               "the stated bounds.lambda_min (rounded down, so the gains up: IEEE arithmetic of stated numbers)",
-        bounds="the float64 closed form of Theorem 1 at the gains, padded by 1e-9 and rounded to 6 significant "
-               "digits on the safe side (module docstring)")
+        bounds="the float64 closed form of Theorem 1 at the gains and the stated bounds.lambda_min (ε increases "
+               "with λ, so a lower λ is the safe side), padded by 1e-9 and rounded to 6 significant digits on the "
+               "safe side (module docstring)")
     return Rebuilt(ConditionSet((), ()), {}, tuple(claims))

@@ -28,7 +28,10 @@ whatever its LAPACK (:meth:`~lmi_design.designs._consensus_spec.ConsensusAsdeSpe
 **What is certified.**  A certificate is issued only if every required condition holds
 (``observer_mu_stated``, the printed ``μ ∈ (0, 1]`` that the paper's own ``μ = 2`` violates, and
 ``ftdo_small_iota`` are reported but not required).  Its ``bounds`` hold ``T_o`` (Theorem 1) and the
-constants it follows from (``epsilon``, ``lambda_min``); ``T_o`` rests on Theorem 1 as xiong2025
+constants it follows from (``epsilon``, ``lambda_min``), ``epsilon`` and ``T_o`` evaluated at the
+stated ``lambda_min`` — a lower bound of ``λmin(L + B)``, and ``ε`` increases with ``λ`` — so they stay
+on the safe side however badly conditioned ``L + B`` is
+(:func:`~lmi_design.designs._consensus_verify.stated_bounds`); ``T_o`` rests on Theorem 1 as xiong2025
 cites it from its ref. [38], which the toolbox does not re-derive (the assumption "T_o rests on
 Theorem 1").  Every other number is an *estimate* (``estimates``, each with its reason,
 :data:`~lmi_design.designs._consensus_verify.ESTIMATE_REASONS`): Theorem 2's ``T_ob`` is not
@@ -112,7 +115,7 @@ class ConsensusAnalysis:
     --------
     >>> a = analyse(ConsensusAsdeSpec.from_dict({}))
     >>> a.status, round(a.designed.c_n, 2), a.bounds["T_o"], round(a.estimates["T_ob"]["value"], 1)
-    ('certified', 1346.57, 18.7752, 9928.5)
+    ('certified', 1346.57, 18.7754, 9928.5)
     >>> a = analyse(ConsensusAsdeSpec.from_dict({"observer_gains": "as-given"}))
     >>> a.status, [c.name for c in a.gating_failures]
     ('not-certified', ['observer_c_n', 'observer_gamma_2', 'observer_gamma_3'])
@@ -207,7 +210,7 @@ def design(spec: ConsensusAsdeSpec, *, solver: str | None = None) -> Certificate
     --------
     >>> cert = design(ConsensusAsdeSpec.from_dict({"scenario": 2}))
     >>> cert.bounds["T_o"], "T" in cert.bounds, cert.gains["compensation"], cert.verification["verdict"]
-    (18.7752, False, 'asde', 'VERIFIED')
+    (18.7754, False, 'asde', 'VERIFIED')
     """
     if solver is not None:
         raise SpecError("--solver", "consensus-asde solves nothing (closed-form conditions)")

@@ -4,7 +4,8 @@ Independent references: λmin(L + B) from the Laplacian of §4 as read (docs/rec
 "Graph"), built in this file; the leader's input bound from the arm's voltage balance on the reference
 (written out here from the arm constants); T_o = nμπ/ε, ε and T_ic − T_ob = 2/(ζ(μ2−1)) + 2/(ηθ(1−μ1))
 evaluated here from the printed formulas; the published values of docs/reconstruction/xiong2025.md
-("Bounds": T_o = 18.775 s, ε = 1.00396, T_ob = 9928.5 s, T_ic − T_ob = 109.05 s).
+("Bounds": T_o = 18.775 s, ε = 1.00396, T_ob = 9928.5 s, T_ic − T_ob = 109.05 s, at the float64
+λmin; the certificate states T_o = 18.7754 s, ε = 1.00395, at its rounded-down λmin = 0.133801).
 """
 
 import json
@@ -103,7 +104,14 @@ def test_bounds_and_estimates_against_the_printed_formulas(certificate) -> None:
     for key, value, up in (("T_o", t_o, True), ("epsilon", eps, False), ("lambda_min", LAMBDA, False)):
         assert (b[key] >= value if up else b[key] <= value), key  # the safe side
         assert b[key] == pytest.approx(value, rel=2e-5), key
-    assert b == {"T_o": 18.7752, "epsilon": 1.00396, "lambda_min": 0.133801}  # nothing else is a bound
+    assert b == {"T_o": 18.7754, "epsilon": 1.00395, "lambda_min": 0.133801}  # nothing else is a bound
+    # ε and T_o are Theorem 1's closed form at the stated lambda_min (≤ λmin, and ε increases with λ)
+    lam = b["lambda_min"]
+    eps_stated = min(2.7 * (2 * lam) ** (1 - 1 / (2 * mu)),
+                     7.8 * 5 ** (-1 / (2 * mu)) * (2 * lam) ** (1 + 1 / (2 * mu)))
+    assert b["epsilon"] <= eps_stated < eps and b["T_o"] >= n * mu * math.pi / eps_stated > t_o
+    assert b["epsilon"] == pytest.approx(eps_stated, rel=1e-5)
+    assert b["T_o"] == pytest.approx(n * mu * math.pi / eps_stated, rel=1e-5)
     assert round(b["lambda_min"], 4) == 0.1338
     # not bounds: Theorem 3's time and rates, with their float64 values and a reason each
     for key, value in (("T_ic_minus_T_ob", tail), ("eta", eta), ("zeta", zeta)):
@@ -118,7 +126,8 @@ def test_t_ob_is_an_estimate_never_a_bound(certificate, tmp_path) -> None:
     estimates = content["estimates"]
     assert round(estimates["T_ob"]["value"], 1) == 9928.5 and "Q_i → cQ_i" in estimates["T_ob"]["reason"]
     assert estimates["T_ic"]["value"] == pytest.approx(estimates["T_ob"]["value"] + 109.0486, abs=1e-3)
-    assert estimates["T"]["value"] == pytest.approx(estimates["T_ic"]["value"] + 18.7752, abs=1e-3)
+    # T = T_o + max T_ic with the float64 T_o (18.77519 s, at eigvalsh's λmin), an estimate, not the stated bound
+    assert estimates["T"]["value"] == pytest.approx(estimates["T_ic"]["value"] + 18.77519, abs=1e-3)
     formula = next(c for c in certificate.checks if c["name"] == "theorem2.T_ob_formula")
     assert formula["verdict"] == "INFO" and formula["value"]["proved"] is False
     assert formula["value"]["T_ob"] == estimates["T_ob"]["value"]

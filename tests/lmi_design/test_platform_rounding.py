@@ -58,7 +58,7 @@ def _sections(certificate) -> str:
 
 @pytest.mark.parametrize("k", ULPS)
 def test_round_directed_states_the_same_float_for_a_value_a_few_ulps_off(k) -> None:
-    for value in (18.77518978, 1.00396087, 0.1338017374909777, 1646.2868613800244, 6.25e-7):
+    for value in (18.775319139848506, 1.0039539557829775, 0.1338017374909777, 1646.2868613800244, 6.25e-7):
         for up in (True, False):
             stated = round_directed(value, up, digits=6, pad=1e-9)
             assert round_directed(value * (1 + k * EPS), up, digits=6, pad=1e-9) == stated
