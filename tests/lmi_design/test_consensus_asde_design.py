@@ -5,23 +5,30 @@ Independent references: λmin(L + B) from the Laplacian of §4 as read (docs/rec
 (written out here from the arm constants); T_o = nμπ/ε, ε and T_ic − T_ob = 2/(ζ(μ2−1)) + 2/(ηθ(1−μ1))
 evaluated here from the printed formulas; the published values of docs/reconstruction/xiong2025.md
 ("Bounds": T_o = 18.775 s, ε = 1.00396, T_ob = 9928.5 s, T_ic − T_ob = 109.05 s, at the float64
-λmin; the certificate states T_o = 18.7754 s, ε = 1.00395, at its rounded-down λmin = 0.133801).
+λmin; the certificate states T_o = 18.7754 s, ε = 1.00395, at its rounded-down λmin = 0.133801); for
+badly conditioned graphs, the exact λmin(L + B) by sympy's root isolation of the characteristic
+polynomial and ε, T_o from it in 50-digit arithmetic.
 """
 
 import json
 import math
 import tomllib
 
+import mpmath
 import numpy as np
 import pytest
+import sympy
 
 from lmi_design.certificate import read_certificate, write_certificate
 from lmi_design.cli import main
 from lmi_design.designs import consensus_asde as ca
+from lmi_design.designs._common import round_directed
 from lmi_design.registry import example_text, get_design
 from lmi_design.verify import verify
 from sims.xiong2025_certificate import setting_from_spec
 from stability.errors import DimensionError, GraphError, SpecError
+from stability.settling import xiong2025_observer_rate
+from stability.xiong2025_example import leader_gain_matrix
 
 # §4: L with its off-diagonal entries read as −1, B = diag(1, 0, 0, 0, 0)
 LAPLACIAN = np.array([[2, -1, -1, 0, 0], [-1, 2, 0, -1, 0], [-1, 0, 2, -1, 0], [0, -1, -1, 3, -1],
@@ -335,3 +342,73 @@ def test_another_graph_certifies_with_its_own_lambda(tmp_path) -> None:
     assert certificate.bounds["lambda_min"] == pytest.approx(lam, rel=2e-5) and certificate.bounds["lambda_min"] <= lam
     assert verify(certificate).verified and not spec.is_paper_graph
     assert setting_from_spec(spec, ca.parameters_from_gains(certificate.gains)).n_followers == 3
+
+
+# --- a badly conditioned graph: ε and T_o at the stated λmin(L + B), not at eigvalsh's -----------------
+
+def _pinned_chain(pin: int, weight: float, n: int = 5) -> tuple[list, list]:
+    """n followers on a path, the leader pinning follower ``pin + 1`` with ``weight``."""
+    return [[1.0 if abs(i - j) == 1 else 0.0 for j in range(n)] for i in range(n)], \
+        [weight if i == pin else 0.0 for i in range(n)]
+
+
+def _exact_lambda_min(adjacency: list, pinning: list) -> tuple[sympy.Rational, sympy.Rational]:
+    """A rational interval ``[lo, hi]`` (width < 1e-40) holding the exact λmin(L + B) of the float weights:
+    sympy's root isolation of the characteristic polynomial of the rational matrix (no float eigensolver)."""
+    n = len(pinning)
+    w = [[sympy.Rational(x) for x in row] for row in adjacency]  # Rational(float) is the float's exact value
+    h = sympy.Matrix(n, n, lambda i, j: sum(w[i]) + sympy.Rational(pinning[i]) if i == j else -w[i][j])
+    roots = sympy.Poly(h.charpoly().as_expr()).intervals(eps=sympy.Rational(1, 10**40))
+    lo, hi = min(roots, key=lambda root: root[0][0])[0]
+    return lo, hi
+
+
+def _epsilon_at(lam: sympy.Rational, gains: dict, n_followers: int) -> mpmath.mpf:
+    """Theorem 1's ε = min_k min(α_k(2λ)^(1−1/(2μ)), β_k N^(−1/(2μ))(2λ)^(1+1/(2μ))), to 50 digits."""
+    with mpmath.workdps(50):
+        two_lam = 2 * mpmath.mpf(lam.p) / lam.q
+        k = 1 / (2 * mpmath.mpf(gains["mu"]))
+        return min(min(mpmath.mpf(a) * two_lam ** (1 - k), mpmath.mpf(b) * mpmath.mpf(n_followers) ** -k
+                       * two_lam ** (1 + k)) for a, b in zip(gains["alpha"], gains["beta"]))
+
+
+# follower 3 pinned with 1e-7 (n·λmax/λmin ≈ 9e8), follower 5 with 2.8905e-8 (≈ 3e9): eigvalsh's error,
+# about n·eps·λmax, exceeds the 1e-9 pad of ε relative to λmin once n·λmax/λmin > 4.5e6
+BADLY_CONDITIONED = [(2, 1e-7), (4, 2.8905e-8)]
+
+
+@pytest.mark.parametrize(("pin", "weight"), BADLY_CONDITIONED, ids=["mid-1e-7", "end-2.8905e-8"])
+def test_badly_conditioned_graph_states_epsilon_below_and_t_o_above_the_exact_values(pin, weight) -> None:
+    adjacency, pinning = _pinned_chain(pin, weight)
+    lo, hi = _exact_lambda_min(adjacency, pinning)
+    spec = _spec(graph={"adjacency": adjacency, "pinning": pinning})
+    top = float(np.linalg.eigvalsh(leader_gain_matrix(spec.network))[-1])
+    assert 5 * top / float(lo) > 4.5e6  # badly conditioned: beyond what a pad of 1e-9 relative to ε covers
+    certificate = ca.design(spec)
+    b, g = certificate.bounds, certificate.gains
+    eps_exact = _epsilon_at(lo, g, 5)  # ≤ ε(λmin): lo ≤ λmin and ε increases with λ (μ = 2 ≥ 1)
+    with mpmath.workdps(50):
+        t_o_exact = len(g["alpha"]) * g["mu"] * mpmath.pi / eps_exact  # nμπ/ε(lo) ≥ nμπ/ε(λmin)
+    assert b["lambda_min"] <= lo
+    assert b["epsilon"] <= eps_exact and b["T_o"] >= t_o_exact  # the safe side of the exact values
+    assert b["epsilon"] == pytest.approx(float(_epsilon_at(sympy.Rational(b["lambda_min"]), g, 5)), rel=2e-6)
+    assert verify(certificate).verified
+
+
+@pytest.mark.parametrize(("pin", "weight"), BADLY_CONDITIONED, ids=["mid-1e-7", "end-2.8905e-8"])
+def test_the_float_lambda_min_overstates_and_epsilon_at_it_would_not_be_a_bound(pin, weight) -> None:
+    # why ε is evaluated at the stated lambda_min: the previous rule — ε in float64 at eigvalsh's λmin,
+    # padded by 1e-9 relative to ε — exceeds the exact ε (on this platform's LAPACK; another may err the
+    # other way, and this test then has nothing to show)
+    adjacency, pinning = _pinned_chain(pin, weight)
+    lo, hi = _exact_lambda_min(adjacency, pinning)
+    spec = _spec(graph={"adjacency": adjacency, "pinning": pinning})
+    lam_float = float(np.linalg.eigvalsh(leader_gain_matrix(spec.network))[0])
+    if not lam_float > hi:
+        pytest.skip("this platform's eigvalsh does not overstate λmin(L + B) for this graph")
+    g = ca.design(spec).gains
+    eps_float = min(xiong2025_observer_rate(a, b, lam_float, 5, g["mu"]) for a, b in zip(g["alpha"], g["beta"]))
+    eps_exact = _epsilon_at(hi, g, 5)  # ≥ ε(λmin)
+    assert eps_float * (1 - 1e-9) > eps_exact  # the pad does not cover eigvalsh's error
+    if (pin, weight) == (4, 2.8905e-8):  # nor, here, the rounding down to six digits: 6.25379e-10 > 6.2537899e-10
+        assert round_directed(eps_float, False, digits=6, pad=1e-9) > eps_exact
