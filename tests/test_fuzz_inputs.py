@@ -149,6 +149,18 @@ def _zeros(value: Any) -> Any:
     return 0.0 if isinstance(value, float) and value == 0.0 else value
 
 
+def _design_would_write(design: str, content: dict) -> dict:
+    """What design ``design`` writes for ``content``'s problem (and, with decision variables, its decision)."""
+    from lmi_design.certificate import Certificate
+    from lmi_design.registry import get_design
+
+    entry = get_design(design)
+    spec = entry.spec_type.from_dict(content["problem"])
+    if entry.restate is not None:
+        return entry.restate(Certificate.from_dict(content), spec).to_dict()
+    return entry.design(spec).to_dict()
+
+
 def _canonical(value: Any) -> str:
     # json keeps 1, 1.0 and true apart, which Python's == does not; -0.0 is the number 0.0 (a problem
     # with -0.0 for 0.0 is the same problem, and its certificate says the same)
@@ -195,8 +207,15 @@ def test_forged_certificates_are_never_verified_and_never_crash(design: str, des
         code, output, wall = _run(["verify", str(path)])
         _assert_clean(code, output, wall, folder)
         if code == 0:
+            assert kind is None, f"VERIFIED a certificate with a {kind} mutation"
             changed = [k for k in _CHECKED if _canonical(mutated.get(k)) != _canonical(original.get(k))]
-            assert kind is None and not changed, f"VERIFIED a certificate with {changed or kind} changed"
+            if changed:
+                # a changed problem can be another problem the same witness proves (Ad[0][0] = -1 -> 1e-100
+                # leaves the delay-stability LKF feasible and the exact margin equal): then every checked
+                # section must be what the design itself writes for that problem and decision
+                expected = _design_would_write(design, mutated)
+                differ = [k for k in _CHECKED if _canonical(mutated.get(k)) != _canonical(expected.get(k))]
+                assert not differ, f"VERIFIED a certificate with {changed} changed, differing from the design in {differ}"
 
     check()
 
