@@ -80,6 +80,24 @@ class Runner:
             err = err.rsplit("\n@@rss", 1)[0]
         return code, wall, rss, out, err
 
+    def design_case(self, case: str, what: str, design: str, name: str, config: str | bytes) -> None:
+        """``config`` written to ``NAME.toml`` in the scratch folder, then one row for
+        ``design-gains DESIGN --config NAME.toml --out NAME.json --quiet``."""
+        path = self.work / f"{name}.toml"
+        if isinstance(config, bytes):
+            path.write_bytes(config)
+        else:
+            path.write_text(config)
+        self.record(case, what, self.gains(design, "--config", str(path), "--out", str(self.work / f"{name}.json"),
+                                           "--quiet"))
+
+    def sweep(self, name: str, campaign: str, *options: str) -> tuple[int | str, float, float, str, str]:
+        """``campaign`` written to ``NAME.toml``, then ``design-gains sweep NAME.toml --out NAME-out --workers 1
+        OPTIONS``."""
+        path = self.work / f"{name}.toml"
+        path.write_text(campaign)
+        return self.gains("sweep", str(path), "--out", str(self.work / f"{name}-out"), "--workers", "1", *options)
+
     def python(self, code: str) -> None:
         subprocess.run([sys.executable, "-c", code], env=self.env, cwd=self.work, check=True, capture_output=True)
 
@@ -98,6 +116,13 @@ def _replace_line(text: str, start: str, new: str) -> str:
     lines = text.splitlines()
     index = next(i for i, line in enumerate(lines) if line.startswith(start))
     return "\n".join(lines[:index] + [new] + lines[index + 1:]) + "\n"
+
+
+def _campaign(name: str, output: str, grid: str) -> str:
+    """A campaign of the bipartite-switching design with one output, over the dwell time (``grid``: the
+    grid's ``values`` or ``range`` line)."""
+    return (f'[campaign]\nname = "{name}"\ndesign = "bipartite-switching"\nrun = "design"\n'
+            f'outputs = ["{output}"]\n\n[[grid]]\nkey = "parameters.dwell_time"\n{grid}\n')
 
 
 def _forge(runner: Runner, source: Path, target: Path, edit: str) -> None:
@@ -159,65 +184,49 @@ def run_all(runner: Runner, only: set[str] | None) -> None:
     if want("F5"):
         n = 300
         matrix = [[(-1.0 if i == j else 0.0) for j in range(n)] for i in range(n)]
-        (w / "a300.toml").write_text(f"[system]\nA = {matrix}\nAd = {matrix}\nh = 1.0\n"
-                                     '[lkf]\ninequality = "bessel-legendre"\norder = 3\n')
-        runner.record("F5", "300x300 A", runner.gains("delay-stability", "--config", str(w / "a300.toml"),
-                                                      "--out", str(w / "a300.json"), "--quiet"))
+        runner.design_case("F5", "300x300 A", "delay-stability", "a300",
+                           f"[system]\nA = {matrix}\nAd = {matrix}\nh = 1.0\n"
+                           '[lkf]\ninequality = "bessel-legendre"\norder = 3\n')
         example = runner.gains("example", "bipartite-switching")[3]
-        (w / "f1e9.toml").write_text(_replace_line(example, 'topologies = "kang2025"', (
-            '[topologies]\nfollowers = 1000000000\nleaders = 4\n[[topologies.topology]]\nname = "s1"\n'
-            'edges = [[1, 2, 1.0], [2, 1000000001, 1.0]]')))
-        runner.record("F5", "followers = 1e9", runner.gains("bipartite-switching", "--config", str(w / "f1e9.toml"),
-                                                            "--out", str(w / "f1e9.json"), "--quiet"))
+        runner.design_case("F5", "followers = 1e9", "bipartite-switching", "f1e9", _replace_line(
+            example, 'topologies = "kang2025"', (
+                '[topologies]\nfollowers = 1000000000\nleaders = 4\n[[topologies.topology]]\nname = "s1"\n'
+                'edges = [[1, 2, 1.0], [2, 1000000001, 1.0]]')))
     if want("F6"):
         for n in (10**6, 10**9):
-            (w / f"f6_{n}.toml").write_text(
-                '[campaign]\nname = "f6"\ndesign = "bipartite-switching"\nrun = "design"\n'
-                f'outputs = ["bounds.Tf_max"]\n\n[[grid]]\nkey = "parameters.dwell_time"\nrange = [6.0, 16.0, {n}]\n')
-            runner.record("F6", f"grid of {n:.0e} points, --limit 1",
-                          runner.gains("sweep", str(w / f"f6_{n}.toml"), "--out", str(w / f"f6-{n}"), "--workers", "1",
-                                       "--limit", "1", "--quiet"))
+            runner.record("F6", f"grid of {n:.0e} points, --limit 1", runner.sweep(
+                f"f6_{n}", _campaign("f6", "bounds.Tf_max", f"range = [6.0, 16.0, {n}]"), "--limit", "1", "--quiet"))
     if want("F7"):
         text = runner.gains("example", "delay-stability")[3]
-        (w / "f7.toml").write_bytes(text.encode() + b"# caf\xe9\n")
-        runner.record("F7", "config with byte 0xe9", runner.gains("delay-stability", "--config", str(w / "f7.toml"),
-                                                                  "--out", str(w / "f7.json"), "--quiet"))
+        runner.design_case("F7", "config with byte 0xe9", "delay-stability", "f7", text.encode() + b"# caf\xe9\n")
         raw = (certs / "delay-stability.json").read_bytes()
         (w / "f7cert.json").write_bytes(raw.replace(b'"constant delays"', b'"constant delays\xff"', 1))
         runner.record("F7", "certificate with byte 0xff", runner.gains("verify", str(w / "f7cert.json")))
     if want("F8"):
         text = runner.gains("example", "delay-stability")[3]
-        (w / "f8h.toml").write_text(text.replace("h = 4.0", "h = 1e308", 1))
-        runner.record("F8", "h = 1e308", runner.gains("delay-stability", "--config", str(w / "f8h.toml"), "--out",
-                                                      str(w / "f8h.json"), "--quiet"))
+        runner.design_case("F8", "h = 1e308", "delay-stability", "f8h", text.replace("h = 4.0", "h = 1e308", 1))
         lines = [("A = [[-1e308, 0.0], [0.0, -0.9]]" if line.startswith("A = ") else line) for line in text.splitlines()]
-        (w / "f8a.toml").write_text("\n".join(lines) + "\n")
-        runner.record("F8", "A with -1e308", runner.gains("delay-stability", "--config", str(w / "f8a.toml"), "--out",
-                                                          str(w / "f8a.json"), "--quiet"))
+        runner.design_case("F8", "A with -1e308", "delay-stability", "f8a", "\n".join(lines) + "\n")
     if want("F9"):
         text = runner.gains("example", "delay-stability")[3]
-        (w / "f9.toml").write_text(text.replace("h = 4.0", "h = 1" + "0" * 400, 1))
-        runner.record("F9", "h = 10^400 (integer)", runner.gains("delay-stability", "--config", str(w / "f9.toml"),
-                                                                 "--quiet", "--out", str(w / "f9.json")))
+        runner.design_case("F9", "h = 10^400 (integer)", "delay-stability", "f9",
+                           text.replace("h = 4.0", "h = 1" + "0" * 400, 1))
         cert = (certs / "delay-stability.json").read_text()
         index = cert.rindex("}")
         (w / "f9int.json").write_text(cert[:index] + ', "x": ' + "9" * 5000 + "}\n")
         runner.record("F9", "5000-digit integer in a certificate", runner.gains("verify", str(w / "f9int.json")))
         (w / "f9deep.json").write_text(cert[:index] + ', "x": ' + "[" * 100000 + "]" * 100000 + "}\n")
         runner.record("F9", "100000-deep JSON", runner.gains("verify", str(w / "f9deep.json")))
-        (w / "f9deep.toml").write_text(text + "x = " + "[" * 3000 + "]" * 3000 + "\n")
-        runner.record("F9", "3000-deep TOML", runner.gains("delay-stability", "--config", str(w / "f9deep.toml"),
-                                                           "--quiet", "--out", str(w / "f9d.json")))
+        runner.design_case("F9", "3000-deep TOML", "delay-stability", "f9deep",
+                           text + "x = " + "[" * 3000 + "]" * 3000 + "\n")
     if want("F10"):
         (w / "f10dir").mkdir(exist_ok=True)
         runner.record("F10", "--out a directory", runner.gains("delay-stability", "--quiet", "--out", str(w / "f10dir")))
         runner.record("F10", "--out /proc/f10.json", runner.gains("delay-stability", "--quiet", "--out", "/proc/f10.json"))
     if want("F11"):
         text = runner.gains("example", "containment-delay")[3]
-        (w / "f11.toml").write_text(text.replace("x0 = [[6.0, 3.0],", "x0 = [[6.0, 3.0, 1.0],", 1))
-        runner.record("F11", "containment x0[0] of 3 numbers",
-                      runner.gains("containment-delay", "--config", str(w / "f11.toml"), "--out", str(w / "f11.json"),
-                                   "--quiet"))
+        runner.design_case("F11", "containment x0[0] of 3 numbers", "containment-delay", "f11",
+                           text.replace("x0 = [[6.0, 3.0],", "x0 = [[6.0, 3.0, 1.0],", 1))
     if want("F12"):
         cert = (certs / "delay-stability.json").read_text()
         index = cert.index('"design"')
@@ -228,30 +237,21 @@ def run_all(runner: Runner, only: set[str] | None) -> None:
         for bad in ("false", '"0"'):
             lines = [(f"A = [[-2.0, {bad}], [0.0, -0.9]]" if line.startswith("A = ") else line)
                      for line in text.splitlines()]
-            (w / "f13.toml").write_text("\n".join(lines) + "\n")
-            runner.record("F13", f"config A[0][1] = {bad}", runner.gains(
-                "delay-stability", "--config", str(w / "f13.toml"), "--out", str(w / "f13.json"), "--quiet"))
+            runner.design_case("F13", f"config A[0][1] = {bad}", "delay-stability", "f13", "\n".join(lines) + "\n")
         _forge(runner, certs / "delay-stability.json", w / "f13d.json", "c['problem']['system']['A'][0][1] = '0'")
         runner.record("F13", "certificate A[0][1] = \"0\"", runner.gains("verify", str(w / "f13d.json")))
     if want("F14"):
-        (w / "f14.toml").write_text('[campaign]\nname = "f14"\ndesign = "bipartite-switching"\nrun = "design"\n'
-                                    'outputs = ["bounds.Tf_maxx"]\n\n[[grid]]\nkey = "parameters.dwell_time"\n'
-                                    'values = [6.0]\n')
-        runner.record("F14", "outputs typo bounds.Tf_maxx", runner.gains(
-            "sweep", str(w / "f14.toml"), "--out", str(w / "f14-out"), "--workers", "1", "--quiet"))
+        runner.record("F14", "outputs typo bounds.Tf_maxx", runner.sweep(
+            "f14", _campaign("f14", "bounds.Tf_maxx", "values = [6.0]"), "--quiet"))
     if want("F16"):
-        (w / "f16.toml").write_text('[campaign]\nname = "f16"\ndesign = "bipartite-switching"\nrun = "design"\n'
-                                    'outputs = ["bounds.Tf_max"]\n\n[[grid]]\nkey = "parameters.dwell_time"\n'
-                                    'values = [nan]\n')
-        runner.record("F16", "nan in a grid", runner.gains(
-            "sweep", str(w / "f16.toml"), "--out", str(w / "f16-out"), "--workers", "1", "--quiet"))
+        runner.record("F16", "nan in a grid", runner.sweep(
+            "f16", _campaign("f16", "bounds.Tf_max", "values = [nan]"), "--quiet"))
     if want("F17"):
         example = runner.gains("example", "bipartite-switching")[3]
-        (w / "f17.toml").write_text(_replace_line(example, 'topologies = "kang2025"', (
-            '[topologies]\nfollowers = 2\nleaders = 1\n[[topologies.topology]]\nname = "s1"\n'
-            'edges = [[1, 2, 1e308], [2, 1, 1e308], [1, 3, 1.0], [2, 3, 1.0]]')))
-        runner.record("F17", "edge weight 1e308", runner.gains("bipartite-switching", "--config", str(w / "f17.toml"),
-                                                               "--out", str(w / "f17.json"), "--quiet"))
+        runner.design_case("F17", "edge weight 1e308", "bipartite-switching", "f17", _replace_line(
+            example, 'topologies = "kang2025"', (
+                '[topologies]\nfollowers = 2\nleaders = 1\n[[topologies.topology]]\nname = "s1"\n'
+                'edges = [[1, 2, 1e308], [2, 1, 1e308], [1, 3, 1.0], [2, 3, 1.0]]')))
     if want("F18"):
         result = runner.gains("delay-stability", "--quiet", "--out", str(w / "f18.json"), umask=0o022)
         mode = oct((w / "f18.json").stat().st_mode & 0o777) if (w / "f18.json").exists() else "-"
@@ -268,10 +268,7 @@ def run_all(runner: Runner, only: set[str] | None) -> None:
         result = runner.gains("list")
         line = next((x for x in result[3].splitlines() if "selftriggered" in x), "")
         runner.record("F20b", f"list: {line[:60]!r}", result)
-        (w / "f20inf.toml").write_text('[campaign]\nname = "f20inf"\ndesign = "bipartite-switching"\nrun = "design"\n'
-                                       'outputs = ["bounds.Tf_max"]\n\n[[grid]]\nkey = "parameters.dwell_time"\n'
-                                       'values = [1.0]\n')
-        result = runner.gains("sweep", str(w / "f20inf.toml"), "--out", str(w / "f20inf-out"), "--workers", "1")
+        result = runner.sweep("f20inf", _campaign("f20inf", "bounds.Tf_max", "values = [1.0]"))
         status = next((x.strip() for x in (result[3] + result[4]).splitlines() if "status" in x), "")
         runner.record("F20c", f"infeasible point: {status[:50]}", result)
 
