@@ -146,6 +146,31 @@ def extra_key_in_section_refused(certificate: Certificate, section: str, edit: C
     refused_both_ways(forged(certificate, edit), key, named)
 
 
+def extra_key_cases(first_check: str) -> list[tuple[str, Callable[[dict], Any], str, str]]:
+    """The extra keys, as ``(section, edit, named by the schema, named by verify)``, that a certificate of
+    gains, bounds, estimates, checks (the first called ``first_check``), problem.simulation, decision and
+    assumptions refuses (the attitude-selftriggered and formation-uav-ugv tests share them; each adds its
+    own sections' cases)."""
+    return [
+        ("gains", lambda c: c["gains"].update(K_extra=[[1.0e6, 0.0], [0.0, 1.0e6]]), "gains.K_extra", "gains.K_extra"),
+        ("bounds", lambda c: c["bounds"].update(max_delay_claimed=99.0), "bounds.max_delay_claimed",
+         "bounds.max_delay_claimed"),
+        ("estimates", lambda c: c["estimates"].update(settling_time={"value": 1.0, "reason": "made up"}),
+         "estimates.settling_time", "estimates.settling_time"),
+        ("checks", lambda c: c["checks"].append({"name": "robustness.max_delay", "value": 99.0, "verdict": "VERIFIED",
+                                                 "meaning": "made-up, never checked"}),
+         "robustness.max_delay", "checks.robustness.max_delay"),
+        ("checks", lambda c: c["checks"][0].update(certified_margin=1.0), "checks.0.certified_margin",
+         f"checks.{first_check}"),
+        ("problem", lambda c: c["problem"]["simulation"].update(horizon=5.0), "problem.simulation.horizon",
+         "simulation.horizon"),
+        ("decision", lambda c: c["decision"].update(P=[[1.0]]), "decision.P", "decision.P"),
+        ("assumptions", lambda c: c["assumptions"].append({"name": "extra guarantee", "statement": "x"}),
+         "extra guarantee", "assumptions"),
+        ("assumptions", lambda c: c["assumptions"][0].update(proved=True), "assumptions.0.proved", "assumptions"),
+    ]
+
+
 def repeated_or_nameless_check_refused(certificate: Certificate, first: str) -> None:
     """A copy of the first check (called ``first``) is refuted naming it; a check without a name is
     refused by the schema, naming ``name``, and refuted."""

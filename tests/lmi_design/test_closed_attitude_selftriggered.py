@@ -15,10 +15,11 @@ from lmi_design.registry import design_names
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from closed_forgery import (added_check, assert_admitted_and_refuted, bound_one_ulp_lower_refuted,  # noqa: E402
-                            check_entry, estimate_edit_refuted, forged, refused_both_ways, relabelled_refused,
-                            repeated_or_nameless_check_refused, set_at, verifies_from_file)
+                            check_entry, estimate_edit_refuted, extra_key_cases, forged, refused_both_ways,
+                            relabelled_refused, repeated_or_nameless_check_refused, set_at, verifies_from_file)
 
 DESIGN = "attitude-selftriggered"
+FIRST_CHECK = "wu2025.assumption1_graph"  # the first entry of the checks
 
 
 @pytest.fixture(scope="module")
@@ -40,25 +41,10 @@ def test_a_certificate_of_another_problem_verifies_from_its_file(tmp_path) -> No
     verifies_from_file(at.design(at.AttitudeSelftriggeredSpec.from_dict(config)), tmp_path)
 
 
-# (section, edit, named by the schema, named by verify)
-EXTRA_KEYS = [
-    ("gains", lambda c: c["gains"].update(K_extra=[[1.0e6, 0.0], [0.0, 1.0e6]]), "gains.K_extra", "gains.K_extra"),
-    ("bounds", lambda c: c["bounds"].update(max_delay_claimed=99.0), "bounds.max_delay_claimed",
-     "bounds.max_delay_claimed"),
-    ("estimates", lambda c: c["estimates"].update(settling_time={"value": 1.0, "reason": "made up"}),
-     "estimates.settling_time", "estimates.settling_time"),
-    ("checks", lambda c: c["checks"].append({"name": "robustness.max_delay", "value": 99.0, "verdict": "VERIFIED",
-                                             "meaning": "made-up, never checked"}),
-     "robustness.max_delay", "checks.robustness.max_delay"),
-    ("checks", lambda c: c["checks"][0].update(certified_margin=1.0), "checks.0.certified_margin",
-     "checks.wu2025.assumption1_graph"),
+# (section, edit, named by the schema, named by verify): the cases shared with formation-uav-ugv
+# (closed_forgery.extra_key_cases), then this design's own
+EXTRA_KEYS = extra_key_cases(FIRST_CHECK) + [
     ("problem", lambda c: c["problem"]["gains"].update(max_delay=1.0), "problem.gains.max_delay", "gains.max_delay"),
-    ("problem", lambda c: c["problem"]["simulation"].update(horizon=5.0), "problem.simulation.horizon",
-     "simulation.horizon"),
-    ("decision", lambda c: c["decision"].update(P=[[1.0]]), "decision.P", "decision.P"),
-    ("assumptions", lambda c: c["assumptions"].append({"name": "extra guarantee", "statement": "x"}),
-     "extra guarantee", "assumptions"),
-    ("assumptions", lambda c: c["assumptions"][0].update(proved=True), "assumptions.0.proved", "assumptions"),
 ]
 
 
@@ -76,7 +62,7 @@ def test_an_extra_check_entry_is_refused_whatever_its_verdict(certificate, name,
 
 
 def test_a_repeated_or_nameless_check_entry_is_refused(certificate) -> None:
-    repeated_or_nameless_check_refused(certificate, "wu2025.assumption1_graph")
+    repeated_or_nameless_check_refused(certificate, FIRST_CHECK)
 
 
 @pytest.mark.parametrize(("edit", "named"), [

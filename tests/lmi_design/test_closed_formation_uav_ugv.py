@@ -16,10 +16,11 @@ from lmi_design.registry import design_names, example_text, get_design
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from closed_forgery import (added_check, assert_admitted_and_refuted, bound_one_ulp_lower_refuted,  # noqa: E402
-                            check_entry, estimate_edit_refuted, forged, refused_both_ways, relabelled_refused,
-                            repeated_or_nameless_check_refused, set_at, verifies_from_file)
+                            check_entry, estimate_edit_refuted, extra_key_cases, forged, refused_both_ways,
+                            relabelled_refused, repeated_or_nameless_check_refused, set_at, verifies_from_file)
 
 DESIGN = "formation-uav-ugv"
+FIRST_CHECK = "li2025.assumption2_graph"  # the first entry of the checks
 
 
 @pytest.fixture(scope="module")
@@ -40,26 +41,11 @@ def test_each_embedded_example_verifies_from_its_file(example, tmp_path) -> None
     verifies_from_file(fm.design(spec), tmp_path)
 
 
-# (section, edit, named by the schema, named by verify)
-EXTRA_KEYS = [
-    ("gains", lambda c: c["gains"].update(K_extra=[[1.0e6, 0.0], [0.0, 1.0e6]]), "gains.K_extra", "gains.K_extra"),
+# (section, edit, named by the schema, named by verify): the cases shared with attitude-selftriggered
+# (closed_forgery.extra_key_cases), then this design's own
+EXTRA_KEYS = extra_key_cases(FIRST_CHECK) + [
     ("gains", lambda c: c["gains"]["ugv"].update(K3=2.0), "gains.ugv.K3", "gains.ugv.K3"),
-    ("bounds", lambda c: c["bounds"].update(max_delay_claimed=99.0), "bounds.max_delay_claimed",
-     "bounds.max_delay_claimed"),
-    ("estimates", lambda c: c["estimates"].update(settling_time={"value": 1.0, "reason": "made up"}),
-     "estimates.settling_time", "estimates.settling_time"),
-    ("checks", lambda c: c["checks"].append({"name": "robustness.max_delay", "value": 99.0, "verdict": "VERIFIED",
-                                             "meaning": "made-up, never checked"}),
-     "robustness.max_delay", "checks.robustness.max_delay"),
-    ("checks", lambda c: c["checks"][0].update(certified_margin=1.0), "checks.0.certified_margin",
-     "checks.li2025.assumption2_graph"),
     ("problem", lambda c: c["problem"]["ugv"].update(K3=2.0), "problem.ugv.K3", "ugv.K3"),
-    ("problem", lambda c: c["problem"]["simulation"].update(horizon=5.0), "problem.simulation.horizon",
-     "simulation.horizon"),
-    ("decision", lambda c: c["decision"].update(P=[[1.0]]), "decision.P", "decision.P"),
-    ("assumptions", lambda c: c["assumptions"].append({"name": "extra guarantee", "statement": "x"}),
-     "extra guarantee", "assumptions"),
-    ("assumptions", lambda c: c["assumptions"][0].update(proved=True), "assumptions.0.proved", "assumptions"),
 ]
 
 
@@ -77,7 +63,7 @@ def test_an_extra_check_entry_is_refused_whatever_its_verdict(certificate, name,
 
 
 def test_a_repeated_or_nameless_check_entry_is_refused(certificate) -> None:
-    repeated_or_nameless_check_refused(certificate, "li2025.assumption2_graph")
+    repeated_or_nameless_check_refused(certificate, FIRST_CHECK)
 
 
 @pytest.mark.parametrize(("edit", "named"), [
