@@ -80,22 +80,30 @@ class Runner:
             err = err.rsplit("\n@@rss", 1)[0]
         return code, wall, rss, out, err
 
-    def design_case(self, case: str, what: str, design: str, name: str, config: str | bytes) -> None:
-        """``config`` written to ``NAME.toml`` in the scratch folder, then one row for
-        ``design-gains DESIGN --config NAME.toml --out NAME.json --quiet``."""
-        path = self.work / f"{name}.toml"
-        if isinstance(config, bytes):
-            path.write_bytes(config)
+    def write(self, name: str, content: str | bytes) -> Path:
+        """``content`` written to the file ``name`` of the scratch folder (bytes as they are); its path."""
+        path = self.work / name
+        if isinstance(content, bytes):
+            path.write_bytes(content)
         else:
-            path.write_text(config)
+            path.write_text(content)
+        return path
+
+    def design_case(self, case: str, what: str, design: str, name: str, config: str | bytes) -> None:
+        """``config`` written to ``NAME.toml``, then one row for
+        ``design-gains DESIGN --config NAME.toml --out NAME.json --quiet``."""
+        path = self.write(f"{name}.toml", config)
         self.record(case, what, self.gains(design, "--config", str(path), "--out", str(self.work / f"{name}.json"),
                                            "--quiet"))
+
+    def verify_case(self, case: str, what: str, path: Path) -> None:
+        """One row for ``design-gains verify PATH``."""
+        self.record(case, what, self.gains("verify", str(path)))
 
     def sweep(self, name: str, campaign: str, *options: str) -> tuple[int | str, float, float, str, str]:
         """``campaign`` written to ``NAME.toml``, then ``design-gains sweep NAME.toml --out NAME-out --workers 1
         OPTIONS``."""
-        path = self.work / f"{name}.toml"
-        path.write_text(campaign)
+        path = self.write(f"{name}.toml", campaign)
         return self.gains("sweep", str(path), "--out", str(self.work / f"{name}-out"), "--workers", "1", *options)
 
     def python(self, code: str) -> None:
@@ -125,12 +133,15 @@ def _campaign(name: str, output: str, grid: str) -> str:
             f'outputs = ["{output}"]\n\n[[grid]]\nkey = "parameters.dwell_time"\n{grid}\n')
 
 
-def _forge(runner: Runner, source: Path, target: Path, edit: str) -> None:
-    """Load ``source``, apply ``edit`` (Python on ``c``), recompute the digest, write ``target``."""
+def _forge(runner: Runner, source: Path, name: str, edit: str) -> Path:
+    """Load ``source``, apply ``edit`` (Python on ``c``), recompute the digest, write the scratch file ``name``;
+    its path."""
+    target = runner.work / name
     runner.python(
         "import json\nfrom lmi_design.certificate import compute_digest\n"
         f"c = json.load(open({str(source)!r}))\n{edit}\n"
         f"c['digest'] = compute_digest(c)\njson.dump(c, open({str(target)!r}, 'w'), indent=1)\n")
+    return target
 
 
 def run_all(runner: Runner, only: set[str] | None) -> None:
@@ -154,33 +165,29 @@ def run_all(runner: Runner, only: set[str] | None) -> None:
                            " 'meaning': 'made-up, never checked'})"}
         for design in _DESIGNS:
             for where, edit in edits.items():
-                target = w / f"f1-{design}-{where}.json"
-                _forge(runner, certs / f"{design}.json", target, edit)
-                runner.record("F1", f"{design} +{where}", runner.gains("verify", str(target)))
+                runner.verify_case("F1", f"{design} +{where}",
+                                   _forge(runner, certs / f"{design}.json", f"f1-{design}-{where}.json", edit))
     if want("F2"):
         for n in (64, 128):
-            target = w / f"spread{n}.json"
-            _forge(runner, certs / "jensen.json", target, (
+            target = _forge(runner, certs / "jensen.json", f"spread{n}.json", (
                 f"n = {n}; E = 150\nI = [[1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]\n"
                 "A = [[-1.0 if i == j else 0.0 for j in range(n)] for i in range(n)]\n"
                 "sc = [10.0 ** (-E + 2 * E * i // max(n - 1, 1)) for i in range(n)]\n"
                 "P = [[sc[i] * sc[j] * (1.0 + (2.0 ** -50 if i == j else 0.0)) for j in range(n)] for i in range(n)]\n"
                 "c['problem']['system'] = {'A': A, 'Ad': [I], 'h': [1.0]}\nc['decision'] = {'P': P, 'R1': I, 'S1': I}"))
-            runner.record("F2", f"P spread 1e±300, n = {n}", runner.gains("verify", str(target)))
+            runner.verify_case("F2", f"P spread 1e±300, n = {n}", target)
     if want("F3"):
         for n in (200, 400):
-            target = w / f"bip{n}.json"
-            _forge(runner, certs / "bipartite-switching.json", target, (
+            target = _forge(runner, certs / "bipartite-switching.json", f"bip{n}.json", (
                 f"n = {n}; L = 4\n"
                 "def topo(name):\n    e = []\n    for i in range(1, n + 1):\n        j = i % n + 1\n"
                 "        e += [[i, j, 1.0], [j, i, 1.0], [i, n + 1 + (i % L), 1.0]]\n"
                 "    return {'name': name, 'edges': e}\n"
                 "c['problem']['topologies'] = {'followers': n, 'leaders': L, 'topology': [topo('s1'), topo('s2')]}"))
-            runner.record("F3", f"forged bipartite, {n} followers", runner.gains("verify", str(target)))
+            runner.verify_case("F3", f"forged bipartite, {n} followers", target)
     if want("F4"):
-        target = w / "bignum.json"
-        _forge(runner, certs / "delay-stability.json", target, "c['bounds']['padding'] = [0.123456789] * 4_000_000")
-        runner.record("F4", "52 MB certificate (4M numbers)", runner.gains("verify", str(target)))
+        runner.verify_case("F4", "52 MB certificate (4M numbers)", _forge(
+            runner, certs / "delay-stability.json", "bignum.json", "c['bounds']['padding'] = [0.123456789] * 4_000_000"))
     if want("F5"):
         n = 300
         matrix = [[(-1.0 if i == j else 0.0) for j in range(n)] for i in range(n)]
@@ -200,8 +207,8 @@ def run_all(runner: Runner, only: set[str] | None) -> None:
         text = runner.gains("example", "delay-stability")[3]
         runner.design_case("F7", "config with byte 0xe9", "delay-stability", "f7", text.encode() + b"# caf\xe9\n")
         raw = (certs / "delay-stability.json").read_bytes()
-        (w / "f7cert.json").write_bytes(raw.replace(b'"constant delays"', b'"constant delays\xff"', 1))
-        runner.record("F7", "certificate with byte 0xff", runner.gains("verify", str(w / "f7cert.json")))
+        runner.verify_case("F7", "certificate with byte 0xff",
+                           runner.write("f7cert.json", raw.replace(b'"constant delays"', b'"constant delays\xff"', 1)))
     if want("F8"):
         text = runner.gains("example", "delay-stability")[3]
         runner.design_case("F8", "h = 1e308", "delay-stability", "f8h", text.replace("h = 4.0", "h = 1e308", 1))
@@ -213,10 +220,10 @@ def run_all(runner: Runner, only: set[str] | None) -> None:
                            text.replace("h = 4.0", "h = 1" + "0" * 400, 1))
         cert = (certs / "delay-stability.json").read_text()
         index = cert.rindex("}")
-        (w / "f9int.json").write_text(cert[:index] + ', "x": ' + "9" * 5000 + "}\n")
-        runner.record("F9", "5000-digit integer in a certificate", runner.gains("verify", str(w / "f9int.json")))
-        (w / "f9deep.json").write_text(cert[:index] + ', "x": ' + "[" * 100000 + "]" * 100000 + "}\n")
-        runner.record("F9", "100000-deep JSON", runner.gains("verify", str(w / "f9deep.json")))
+        runner.verify_case("F9", "5000-digit integer in a certificate",
+                           runner.write("f9int.json", cert[:index] + ', "x": ' + "9" * 5000 + "}\n"))
+        runner.verify_case("F9", "100000-deep JSON",
+                           runner.write("f9deep.json", cert[:index] + ', "x": ' + "[" * 100000 + "]" * 100000 + "}\n"))
         runner.design_case("F9", "3000-deep TOML", "delay-stability", "f9deep",
                            text + "x = " + "[" * 3000 + "]" * 3000 + "\n")
     if want("F10"):
@@ -230,16 +237,16 @@ def run_all(runner: Runner, only: set[str] | None) -> None:
     if want("F12"):
         cert = (certs / "delay-stability.json").read_text()
         index = cert.index('"design"')
-        (w / "f12.json").write_text(cert[:index] + '"design": "bipartite-switching",\n  ' + cert[index:])
-        runner.record("F12", "duplicate \"design\" key", runner.gains("verify", str(w / "f12.json")))
+        repeated = cert[:index] + '"design": "bipartite-switching",\n  ' + cert[index:]
+        runner.verify_case("F12", "duplicate \"design\" key", runner.write("f12.json", repeated))
     if want("F13"):
         text = runner.gains("example", "delay-stability")[3]
         for bad in ("false", '"0"'):
             lines = [(f"A = [[-2.0, {bad}], [0.0, -0.9]]" if line.startswith("A = ") else line)
                      for line in text.splitlines()]
             runner.design_case("F13", f"config A[0][1] = {bad}", "delay-stability", "f13", "\n".join(lines) + "\n")
-        _forge(runner, certs / "delay-stability.json", w / "f13d.json", "c['problem']['system']['A'][0][1] = '0'")
-        runner.record("F13", "certificate A[0][1] = \"0\"", runner.gains("verify", str(w / "f13d.json")))
+        runner.verify_case("F13", "certificate A[0][1] = \"0\"", _forge(
+            runner, certs / "delay-stability.json", "f13d.json", "c['problem']['system']['A'][0][1] = '0'"))
     if want("F14"):
         runner.record("F14", "outputs typo bounds.Tf_maxx", runner.sweep(
             "f14", _campaign("f14", "bounds.Tf_maxx", "values = [6.0]"), "--quiet"))
