@@ -40,6 +40,7 @@ from lmi_design.lkf import (
     lyapunov_matrix,
     multiplier_matrix,
 )
+from stability.errors import InfeasibleError
 
 __all__ = ["nominal_gains", "gain_factors", "gain_step_conditions", "GainFactors"]
 
@@ -61,11 +62,23 @@ def nominal_gains(plant: ContainmentPlant, *, scale: float = 1.0) -> tuple[np.nd
     >>> G1, G2 = nominal_gains(plant)
     >>> bool(np.all(np.linalg.eigvals(plant.A + plant.B @ G1).real < 0))
     True
+
+    Raises
+    ------
+    InfeasibleError
+        A Riccati equation has no finite stabilising solution (nothing to start the synthesis from).
     """
     A, B, C = plant.A, plant.B, plant.C
     n = plant.n
-    P_c = scipy.linalg.solve_continuous_are(A, B, np.eye(n), np.eye(plant.m))
-    P_o = scipy.linalg.solve_continuous_are(A.T, C.T, np.eye(n), np.eye(plant.q))
+    try:
+        P_c = scipy.linalg.solve_continuous_are(A, B, np.eye(n), np.eye(plant.m))
+        P_o = scipy.linalg.solve_continuous_are(A.T, C.T, np.eye(n), np.eye(plant.q))
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        # no stabilising solution (e.g. (A, B) not stabilisable, or entries so far apart that the
+        # Hamiltonian's Schur form loses them): there is no starting point, so nothing is designed
+        raise InfeasibleError(f"the starting gains' Riccati equations have no finite stabilising solution for this "
+                              f"plant ({exc}); check that (A, B) is stabilisable, (A, C) detectable and A well "
+                              "scaled") from None
     smallest = float(np.min(np.linalg.eigvals(plant.network.L11).real))
     c = scale / (2.0 * smallest)
     return -c * B.T @ P_c, P_o @ C.T

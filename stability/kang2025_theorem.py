@@ -447,6 +447,13 @@ def check_theorem1(topologies: SwitchingTopologies,
         return Theorem1Result(p, None, tuple(conds), None, None, ell, lam_max)
     c = xi_constants(topologies, al, be)
     a, b, nu, rho = p.a, p.b, p.nu, p.rho
+    if not c.xi2 > 0:
+        # Ξ2^a and Ξ2^b of (47), (51) are real only for Ξ2 > 0 (a fractional power of a negative
+        # number is complex): the theorem's constants do not apply, so nothing is certified
+        conds.append(ConditionCheck(
+            "xi2_positive", "Ξ2 > 0 (Ξ2^a, Ξ2^b of (47), (51) defined)", {"Xi2": c.xi2}, _verdict(False),
+            "kang2025 (47), (51)", True, True))
+        return Theorem1Result(p, None, tuple(conds), None, None, ell, lam_max)
     ka, kb, k5, k6 = p.kappa_a, p.kappa_b, p.kappa5, p.kappa6
     conds.append(ConditionCheck(
         "rho", "ρ >= Ξ1", {"rho": rho, "Xi1": c.xi1}, _verdict(rho >= c.xi1),

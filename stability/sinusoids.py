@@ -118,8 +118,10 @@ class SinusoidSum:
         unknown = set(data) - {"constant", "terms"}
         if unknown:
             raise SpecError(sorted(unknown)[0], "unknown key (expected 'constant' and 'terms')")
-        return cls(data.get("constant", 0.0), tuple(tuple(t) if isinstance(t, list) else t
-                                                    for t in data.get("terms", ())))
+        terms = data.get("terms", ())
+        if isinstance(terms, (str, bytes)) or not isinstance(terms, (list, tuple)):
+            raise SpecError("terms", f"expected a list of [amplitude, kind, frequency], got {terms!r}")
+        return cls(data.get("constant", 0.0), tuple(tuple(t) if isinstance(t, list) else t for t in terms))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (inverse of :meth:`from_dict`)."""

@@ -90,3 +90,37 @@ def test_f15_a_negative_dt_is_refused_when_the_config_is_read(tmp_path, capsys) 
     start = time.perf_counter()
     code, out = _run(["attitude-selftriggered", "--config", str(path), "--out", str(tmp_path / "c.json")], capsys)
     assert code == 2 and "simulation.dt" in out and time.perf_counter() - start < 5.0
+
+
+# --- found by the long fuzz run (tests/test_fuzz_inputs.py, NETCONTROL_FUZZ_EXAMPLES=1200) ---------------
+
+def _config_with(design: str, start: str, line: str, tmp_path) -> str:
+    lines = example_text(design).splitlines()
+    index = next(i for i, text in enumerate(lines) if text.startswith(start))
+    path = tmp_path / "fuzzed.toml"
+    path.write_text("\n".join(lines[:index] + [line] + lines[index + 1:]) + "\n")
+    return str(path)
+
+
+def test_fuzz_a_tiny_alpha_is_not_certified_rather_than_a_complex_power(tmp_path, capsys) -> None:
+    # α = 1e-100 made Ξ2 negative (numerically), and Ξ2^a complex: an internal error (exit 3) before
+    config = _config_with("bipartite-switching", "alpha = ", "alpha = 1e-100", tmp_path)
+    code, out = _run(["bipartite-switching", "--config", config, "--out", str(tmp_path / "c.json")], capsys)
+    assert code == 1 and "xi2_positive" in out and not (tmp_path / "c.json").exists()
+
+
+@pytest.mark.slow
+def test_fuzz_a_plant_without_a_riccati_solution_is_not_certified(tmp_path, capsys) -> None:
+    # A[0][0] = 2^63 left scipy's CARE solver without a finite solution: LinAlgError, exit 3 before
+    config = _config_with("containment-delay", "A = ", "A = [[9223372036854775808, 1.6], [-1.6, 0.0]]", tmp_path)
+    code, out = _run(["containment-delay", "--config", config, "--out", str(tmp_path / "c.json"), "--quiet"], capsys)
+    assert code == 1 and "Riccati" in out and not (tmp_path / "c.json").exists()
+
+
+def test_fuzz_sinusoid_terms_that_are_not_a_list_are_named(tmp_path, capsys) -> None:
+    # {"constant": 0.0, "terms": 1e-308} was a TypeError ('float' object is not iterable), exit 3 before
+    from stability.errors import SpecError
+    from stability.sinusoids import SinusoidSum
+
+    with pytest.raises(SpecError, match="terms: expected a list"):
+        SinusoidSum.from_dict({"constant": 0.0, "terms": 1e-308})
