@@ -209,7 +209,10 @@ def switched_fixed_time_bound(
     if d4 == 0.0:
         r = 0.0
     else:
-        r = min((d4 / ((1.0 - chi) * d2)) ** (1.0 / iota), (d4 / ((1.0 - chi) * d3)) ** (1.0 / j))
+        r = min(_power(d4 / ((1.0 - chi) * d2), 1.0 / iota), _power(d4 / ((1.0 - chi) * d3), 1.0 / j))
+        if not math.isfinite(r):
+            raise SpecError("iota", f"expected a residual set within float64, got min((d4/((1-chi) d2))^(1/iota), "
+                                    f"(d4/((1-chi) d3))^(1/j)) beyond it (iota = {iota:g}, j = {j:g})")
     return SwitchedSettlingTime(
         bound=bound,
         residual=mu * r,
@@ -223,6 +226,14 @@ def switched_fixed_time_bound(
         ),
         source="kang2025 Lemma 6 eqs. (12)-(13); residual corrected to mu*min{...} (docs/derivations/settling.md §4)",
     )
+
+
+def _power(base: float, exponent: float) -> float:
+    """``base ** exponent`` for ``base >= 0``, ``inf`` where it overflows float64 (a tiny ι makes 1/ι huge)."""
+    try:
+        return base ** exponent
+    except OverflowError:
+        return math.inf
 
 
 def switched_fixed_time_curve(

@@ -124,3 +124,15 @@ def test_fuzz_sinusoid_terms_that_are_not_a_list_are_named(tmp_path, capsys) -> 
 
     with pytest.raises(SpecError, match="terms: expected a list"):
         SinusoidSum.from_dict({"constant": 0.0, "terms": 1e-308})
+
+
+def test_fuzz_a_tiny_exponent_a_leaves_the_residual_set_to_the_other_candidate(tmp_path, capsys) -> None:
+    # a = 1e-100 made (d4/((1-chi) d2))^(1/a) overflow (OverflowError, then decimal.Overflow): exit 3 before.
+    # That candidate of the min is unbounded, so the residual set is the other one's.
+    config = _config_with("bipartite-switching", "a = ", "a = 1e-100", tmp_path)
+    out_file = tmp_path / "c.json"
+    code, out = _run(["bipartite-switching", "--config", config, "--out", str(out_file)], capsys)
+    assert code == 0 and "Traceback" not in out
+    assert main(["verify", str(out_file)]) == 0
+    bounds = json.loads(out_file.read_text())["bounds"]
+    assert 0 < bounds["V_residual_before_switch"] < float("inf")

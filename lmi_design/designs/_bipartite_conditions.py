@@ -17,7 +17,7 @@ the float64 comparison inequality and settling time remain the records of ``chec
 from __future__ import annotations
 
 import math
-from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal, localcontext
+from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal, Overflow, localcontext
 from fractions import Fraction
 from typing import TYPE_CHECKING, Mapping
 
@@ -263,7 +263,12 @@ def derived_values(p: BipartiteControlParameters, n_followers: int, stated: Mapp
         n = D(n_followers)
 
         def power(x: Decimal, y: Decimal) -> Decimal:
-            return D(0) if x == 0 else x ** y  # 0^y = 0 for the exponents here (y > 0)
+            if x == 0:
+                return D(0)  # 0^y = 0 for the exponents here (y > 0)
+            try:
+                return x ** y
+            except Overflow:  # a tiny exponent a makes 1/a huge: that candidate of the min is unbounded
+                return D("Infinity")
 
         d1 = min(xi1, rho)
         ln_mu = xi0.ln()
