@@ -129,9 +129,9 @@ def unchecked_keys(certificate: Certificate, rebuilt: Rebuilt, results: Sequence
     * ``gains``, ``bounds``, ``estimates``: every key (every leaf of a nested table) is named by a
       claim (``bounds.Tf_max``), or a table by a claim that compares it whole;
     * ``decision``: every variable is one the conditions use;
-    * ``checks``: each name once; a matrix condition's entry equals :func:`condition_check` with this
-      run's verdict; any other entry is named by a claim ``checks.<name>``; every condition has its
-      entry.
+    * ``checks``: each name once; a matrix condition's entry equals :func:`condition_check` (verdict
+      VERIFIED: whether its proof agrees is the condition's own verdict); any other entry is named by a
+      claim ``checks.<name>``; every condition has its entry.
 
     Examples
     --------
@@ -169,9 +169,10 @@ def unchecked_keys(certificate: Certificate, rebuilt: Rebuilt, results: Sequence
             continue
         seen.add(name)
         if name in proved:
-            result = proved[name]
-            if dict(check) != condition_check(name, result.meaning, result.verdict.value):
-                out.append(f"checks.{name} (expected exactly name, verdict {result.verdict.value}, meaning)")
+            # a certificate is issued only when every condition is proved, so its entry says VERIFIED; whether
+            # the proof agrees is the condition's own verdict (reported with it, not again here)
+            if dict(check) != condition_check(name, proved[name].meaning):
+                out.append(f"checks.{name} (expected exactly name, verdict VERIFIED, meaning)")
         elif f"checks.{name}" not in named:
             out.append(f"checks.{name}")
     out += [f"checks.{name} (missing)" for name in proved if name not in seen]
