@@ -386,6 +386,10 @@ def check_theorem1(topologies: SwitchingTopologies,
                    parameters: BipartiteControlParameters) -> Theorem1Result:
     """Evaluate the conditions of kang2025 Theorem 1 as reconstructed from its proof.
 
+    Raises :class:`~stability.errors.SpecError` naming ``parameters`` when a power of the theorem's
+    constants (``ν^b``, ``Ξ2^a`` …) overflows float64 (the fuzz run's ``b = 1e100``): the conditions
+    and bounds could not be stated as finite numbers.
+
     Conditions (``ℓ = min_σ λmin(L_σ)``):
 
     * ``xi_positive``: ``α < 2β²ℓ`` — ``Ξσ ≻ 0`` (33)–(35) (the paper's
@@ -420,6 +424,17 @@ def check_theorem1(topologies: SwitchingTopologies,
     >>> round(res.constants.xi0, 3), round(res.constants.dwell_time_min, 3)
     (10.167, 5.888)
     """
+    try:
+        return _check_theorem1(topologies, parameters)
+    except OverflowError as exc:
+        p = parameters
+        raise SpecError("parameters", f"expected parameters whose Theorem 1 constants are finite in float64, got an "
+                                      f"overflow ({exc}) with a = {p.a:g}, b = {p.b:g}, nu = {p.nu:g}") from None
+
+
+def _check_theorem1(topologies: SwitchingTopologies,
+                    parameters: BipartiteControlParameters) -> Theorem1Result:
+    """The body of :func:`check_theorem1` (which turns a float overflow into a SpecError)."""
     if not isinstance(topologies, SwitchingTopologies):
         raise SpecError("topologies",
                         f"expected SwitchingTopologies, got {type(topologies).__name__}")

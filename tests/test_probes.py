@@ -136,3 +136,10 @@ def test_fuzz_a_tiny_exponent_a_leaves_the_residual_set_to_the_other_candidate(t
     assert main(["verify", str(out_file)]) == 0
     bounds = json.loads(out_file.read_text())["bounds"]
     assert 0 < bounds["V_residual_before_switch"] < float("inf")
+
+
+def test_fuzz_an_exponent_b_whose_powers_overflow_is_exit_2(tmp_path, capsys) -> None:
+    # b = 1e100 made ν^b overflow inside Theorem 1 (OverflowError, exit 3 before)
+    config = _config_with("bipartite-switching", "b = ", "b = 1e100", tmp_path)
+    code, out = _run(["bipartite-switching", "--config", config, "--out", str(tmp_path / "c.json")], capsys)
+    assert code == 2 and "parameters" in out and "overflow" in out and not (tmp_path / "c.json").exists()
