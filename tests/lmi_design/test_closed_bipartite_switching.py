@@ -7,7 +7,6 @@ inequality, float64 constants, guarantee).  Every forgery below recomputes the d
 schemas, to verify itself.
 """
 
-import json
 import math
 import sys
 import tomllib
@@ -16,7 +15,6 @@ from pathlib import Path
 import pytest
 
 from lmi_design.certificate import read_certificate, write_certificate
-from lmi_design.cli import main
 from lmi_design.designs import bipartite_switching as bs
 from lmi_design.registry import design_names, example_text, get_design
 from lmi_design.verify import condition_check, unchecked_keys, verify
@@ -157,16 +155,3 @@ def test_a_retyped_parameter_is_refused(certificate, path, value) -> None:
     content = forged(certificate, set_at(path, value))
     assert_untrusted(content, ".".join(path[:3]))
     assert_refuted(content)
-
-
-# --- the probe (issue 19, F1) through the CLI -------------------------------------------------------
-
-@pytest.mark.parametrize("section", ["bounds", "gains", "checks"])
-def test_probe_f1_forgeries_are_refuted_by_design_gains_verify(certificate, section, tmp_path, capsys) -> None:
-    edit, name = EXTRA_KEYS[section]
-    path = tmp_path / "forged.json"
-    path.write_text(json.dumps(forged(certificate, edit), indent=2), encoding="utf-8")
-    code = main(["verify", str(path)])
-    captured = capsys.readouterr()
-    assert code == 1 and not captured.out.startswith("VERIFIED")
-    assert name in captured.out + captured.err

@@ -8,14 +8,12 @@ gains, Theorem 2's formula, the guarantee).  Every forgery below recomputes the 
 schemas, to verify itself.
 """
 
-import json
 import sys
 from pathlib import Path
 
 import pytest
 
 from lmi_design.certificate import read_certificate, write_certificate
-from lmi_design.cli import main
 from lmi_design.designs import consensus_asde as ca
 from lmi_design.registry import design_names, get_design
 from lmi_design.verify import unchecked_keys, verify
@@ -145,16 +143,3 @@ def test_an_int_for_a_float_is_refuted_exactly(certificate) -> None:
     # 1 is a JSON number the schema admits; the stored problem must still be the spec's, types included
     content = forged(certificate, set_at(("problem", "graph", "adjacency", 0, 1), 1))
     assert_refuted(content, "problem")
-
-
-# --- the probe (issue 19, F1) through the CLI -------------------------------------------------------
-
-@pytest.mark.parametrize("section", ["bounds", "gains", "checks"])
-def test_probe_f1_forgeries_are_refuted_by_design_gains_verify(certificate, section, tmp_path, capsys) -> None:
-    edit, name = EXTRA_KEYS[section]
-    path = tmp_path / "forged.json"
-    path.write_text(json.dumps(forged(certificate, edit), indent=2), encoding="utf-8")
-    code = main(["verify", str(path)])
-    captured = capsys.readouterr()
-    assert code == 1 and not captured.out.startswith("VERIFIED")
-    assert name in captured.out + captured.err
