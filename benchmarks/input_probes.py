@@ -49,6 +49,8 @@ class Runner:
                 resource.setrlimit(resource.RLIMIT_AS, (self.cap, self.cap))
             if umask is not None:
                 os.umask(umask)
+            # run from a script or in the background, SIGINT may be ignored and the child would inherit that
+            signal.signal(signal.SIGINT, signal.SIG_DFL)
 
         start = time.perf_counter()
         process = subprocess.Popen(argv, env=self.env, cwd=self.work, stdin=subprocess.PIPE, stdout=subprocess.PIPE,

@@ -46,6 +46,7 @@ def test_f1_one_extra_key_with_the_digest_recomputed_is_refuted_naming_it(design
     assert code == 1 and out.startswith("REFUTED") and _NAMED[where] in out.splitlines()[0], out[:400]
 
 
+@pytest.mark.slow
 def test_f4_a_certificate_past_the_size_limit_is_refused_before_it_is_parsed(design_certificates, tmp_path,
                                                                              capsys) -> None:
     content = design_certificates["delay-stability"].to_dict()

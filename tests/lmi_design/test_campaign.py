@@ -318,6 +318,7 @@ def loopback_cluster(tmp_path):
             process.wait()
 
 
+@pytest.mark.slow
 def test_a_separate_scheduler_with_two_workers_and_a_lost_worker(tmp_path, loopback_cluster, capsys):
     address, processes = loopback_cluster
     table = {"campaign": {"name": "remote", "design": "delay-stability", "run": "design"},
@@ -418,6 +419,7 @@ def test_shipped_campaigns_load_expand_and_give_valid_configs(path):
         assert len({p.digest for p in points}) == len(points)
 
 
+@pytest.mark.slow
 def test_design_once_refuses_an_uncertified_base_and_reverifies_each_point(tmp_path, capsys):
     config = example_text("delay-stability")
     assert "h = 4.0" in config

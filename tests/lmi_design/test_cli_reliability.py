@@ -438,6 +438,12 @@ def test_f20a_a_long_internal_message_is_cut(certificate, capsys, monkeypatch) -
     assert code == 3 and len(one_line(err)) < 600 and err.rstrip().endswith("(run with --debug for the traceback)")
 
 
+def _hear_sigint() -> None:
+    # A shell without job control starts background jobs with SIGINT ignored, and a child inherits that;
+    # Python then installs no handler and the signal would be dropped. Ctrl-C reaches a foreground command.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_f20a_a_real_sigint_mid_compare(tmp_path) -> None:
     # The signal itself, in a child process: interrupted once the search has begun (its first progress
     # line), the command prints one line, exits 130 and leaves neither the folder nor a temporary one.
@@ -446,7 +452,7 @@ def test_f20a_a_real_sigint_mid_compare(tmp_path) -> None:
     out = tmp_path / "cmp"
     child = subprocess.Popen([sys.executable, "-m", "lmi_design.cli", "delay-stability", "--config", str(config),
                               "--max-delay", "--compare", "--out", str(out)],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_hear_sigint)
     try:
         first = child.stderr.readline()
         assert first.startswith("  … "), first

@@ -12,6 +12,7 @@ A = [[-2.0, 0.0], [0.0, -0.9]]
 AD = [[-1.0, 0.0], [-1.0, -1.0]]
 
 
+@pytest.mark.slow
 def test_two_delays_along_a_ray_stay_below_the_exact_margin() -> None:
     spec = DelayStabilitySpec.from_dict({"system": {"A": A, "Ad": [AD, [[0.1, 0.0], [0.0, 0.1]]], "h": [1.0, 2.0]},
                                          "lkf": {"inequality": "wirtinger"}})

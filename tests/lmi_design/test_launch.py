@@ -8,10 +8,17 @@ import time
 import pytest
 
 
+def _hear_sigint() -> None:
+    # A shell without job control starts background jobs with SIGINT ignored, and a child inherits that;
+    # Python then installs no handler and the signal would be dropped. Ctrl-C reaches a foreground command.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("delay", [0.15, 0.4])
 def test_a_ctrl_c_while_importing_is_one_line_and_exit_130(delay: float) -> None:
     child = subprocess.Popen([sys.executable, "-c", "import sys; from lmi_design._launch import main; sys.exit(main())",
-                              "list"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                              "list"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             preexec_fn=_hear_sigint)
     time.sleep(delay)
     child.send_signal(signal.SIGINT)
     out, err = child.communicate(timeout=60)

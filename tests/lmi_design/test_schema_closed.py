@@ -102,7 +102,9 @@ def _object_paths(value: Any, path: tuple = ()) -> Iterator[tuple]:
 _WHOLE_KEYS = {"value", "stored", "recomputed"}
 
 
-@pytest.mark.parametrize("design", design_names())
+# containment-delay's default example takes ~10 s to design: it runs in the full suite, not the fast loop
+@pytest.mark.parametrize("design", [pytest.param(name, marks=pytest.mark.slow) if name == "containment-delay" else name
+                                    for name in design_names()])
 def test_an_extra_key_anywhere_is_refused_by_the_schemas(design: str, design_certificates) -> None:
     content = design_certificates[design].to_dict()
     refused = 0

@@ -82,6 +82,7 @@ def test_bad_arguments_name_the_field(certificate) -> None:
         scenario_from_certificate(Other())
 
 
+@pytest.mark.slow
 def test_run_record_holds_metrics_figures_and_the_paper_columns(certificate, short_result) -> None:
     result, out = short_result
     names = {p.name for p in result.paths}
@@ -106,6 +107,7 @@ def _nnls_hull_distance(point: np.ndarray, vertices: np.ndarray) -> float:
     return float(np.linalg.norm(vertices.T @ lam - point))
 
 
+@pytest.mark.slow
 def test_target_hull_distance_is_the_faction_hull(short_result) -> None:
     result, _ = short_result
     run, scenario = result.run, result.scenario

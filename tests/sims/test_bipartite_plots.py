@@ -30,6 +30,7 @@ def test_standard_set_in_the_plane(planar, tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in paths)  # no temporaries left
 
 
+@pytest.mark.slow
 def test_standard_set_in_space(spatial, tmp_path):
     s, run = spatial
     assert s.blocks(0)[2].tolist() == [1.0, -1.0]

@@ -170,6 +170,7 @@ def test_stiff_solve_is_the_dense_linear_solve(controller) -> None:
     assert np.allclose(loop.stiff(0.0, z, h)(b), expected, rtol=1e-10, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_ros2_agrees_with_fine_rk4_on_the_paper_setting() -> None:
     from sims.kang2025_cases import kang2025_scenario
 

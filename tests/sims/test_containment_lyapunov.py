@@ -23,6 +23,9 @@ from sims.containment_lyapunov import error_coordinates, linear_part, lyapunov_t
 from sims.containment_plots import plot_lyapunov
 from stability.errors import SpecError
 
+# one certification of the printed gains (~4 s) for the module: the full suite runs it, the fast loop does not
+pytestmark = pytest.mark.slow
+
 PRINTED_G1 = [[0.0194, 0.0383]]
 PRINTED_G2 = [[-0.0768], [0.3482]]
 

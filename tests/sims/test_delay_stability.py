@@ -56,6 +56,7 @@ def below_and_above() -> dict[float, ScenarioResult]:
     return {h: simulate_certificate(certificate(h), t_end=1200.0) for h in (6.0, 6.4)}
 
 
+@pytest.mark.slow
 def test_below_the_margin_decays(below_and_above):
     metrics = below_and_above[6.0].metrics
     assert metrics["decay_rate_estimate"] < 0
@@ -67,6 +68,7 @@ def test_below_the_margin_decays(below_and_above):
     assert metrics["stable_in_simulation"] is False
 
 
+@pytest.mark.slow
 def test_above_the_margin_grows(below_and_above):
     metrics = below_and_above[6.4].metrics
     assert metrics["decay_rate_estimate"] > 0

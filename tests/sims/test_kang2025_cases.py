@@ -47,6 +47,7 @@ def test_both_factions_enter_their_hulls_within_the_certified_bound() -> None:
     assert (signs[:4] == 1).all() and (signs[4:] == -1).all()
 
 
+@pytest.mark.slow
 def test_faction_switch_moves_follower_5_to_the_leaders_hull() -> None:
     scenario = kang2025_faction_switch_scenario()
     before, after = scenario.blocks(0)[2], scenario.blocks(scenario.topology_index(6.0))[2]

@@ -95,6 +95,7 @@ def test_a_short_run_records_everything() -> None:
     assert metrics["ugv"]["proposed"]["min_ugv_distance"] > LI2025_PROBLEM.ugv.R_in
 
 
+@pytest.mark.slow
 def test_a_colliding_controller_is_stopped_and_the_other_goes_on() -> None:
     """Table 1's printed order makes UGVs 2 and 3 swap places head-on: the RPF has no repulsive direction."""
     run = simulate_formation(LI2025_TABLE1_ORDER, t_end=9.0, dt=5e-3, record_every=20)
@@ -123,6 +124,7 @@ def short_certificate():
     return fu.design(spec)
 
 
+@pytest.mark.slow
 def test_scenario_writes_the_issue_keys(short_certificate, tmp_path) -> None:
     result = simulate_certificate(short_certificate, out_dir=tmp_path)
     written = json.loads((tmp_path / "metrics.json").read_text())

@@ -199,6 +199,7 @@ def test_formation_law_by_hand():
     assert w0[0] == pytest.approx(wh - ye * vh / (1 + xe ** 2 + ye ** 2))  # sin θ_e/θ_e = 1 at 0
 
 
+@pytest.mark.slow
 def test_v2_decreases_along_the_closed_loop_as_54_says():
     g = UavGains()
     ref = PROBLEM.leader

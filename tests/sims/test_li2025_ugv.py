@@ -362,6 +362,7 @@ def test_table3_K2_as_g2_puts_the_manifold_out_of_reach(start):
     assert position_part(GAINS.g2) < GAINS.K1
 
 
+@pytest.mark.slow
 def test_closed_loop_from_the_default_start():
     """All constraints on: the proposed law reduces the error, no pair comes closer than R_in (6 s)."""
     t, z, signals, u, stopped = closed_loop(LI2025_PROBLEM, "proposed", 6.0, dt=2e-3)

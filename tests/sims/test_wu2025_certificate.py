@@ -22,6 +22,7 @@ def short_certificate():
     return at.design(spec)
 
 
+@pytest.mark.slow
 def test_metrics_json_has_every_scheme_and_the_issue_keys(short_certificate, tmp_path) -> None:
     result = simulate_certificate(short_certificate, out_dir=tmp_path)
     written = json.loads((tmp_path / "metrics.json").read_text())
@@ -47,6 +48,7 @@ def test_other_designs_are_refused(short_certificate) -> None:
         simulate_certificate(other)
 
 
+@pytest.mark.slow
 def test_cli_simulate_prints_the_scheme_table(short_certificate, tmp_path, capsys) -> None:
     path = write_certificate(short_certificate, tmp_path / "a.cert.json")
     assert main(["simulate", str(path), "--out", str(tmp_path / "run"), "--t-end", "0.2"]) == 0
@@ -55,6 +57,7 @@ def test_cli_simulate_prints_the_scheme_table(short_certificate, tmp_path, capsy
     assert (tmp_path / "run" / "metrics.json").exists()
 
 
+@pytest.mark.slow
 def test_without_the_baseline_the_proposed_schemes_are_unchanged(short_certificate, tmp_path) -> None:
     """What the Monte Carlo campaign runs: the proposed law alone, with the full run's numbers."""
     full = simulate_certificate(short_certificate).metrics["schemes"]

@@ -279,6 +279,7 @@ def test_the_literal_reading_of_39_fails_the_inequality() -> None:
     assert beta2 * scale * (ours + gap) <= 0.2785 * g.h2
 
 
+@pytest.mark.slow
 def test_issue_claims_on_a_4_second_run() -> None:
     """Past T = 3 s every state is inside its bounds, β has shrunk, and stm uses a small share of ttm's updates."""
     rules = default_rules(PROBLEM)

@@ -261,6 +261,7 @@ def runs():
     return {c: _run(c) for c in (ASDE, NBCDC, ACDN)}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("compensation", [ASDE, NBCDC])
 def test_closed_loop_w_decreases_and_tracking_converges(runs, compensation):
     """W_i never exceeds W_i(0) by more than 5 %, falls to ≤ 0.05 on [4, 5] s (the far followers: 1-s
@@ -288,6 +289,7 @@ def test_closed_loop_w_decreases_and_tracking_converges(runs, compensation):
     assert max(times) < xiong2025_tracking_time(eta, zeta, G.mu1, G.mu2, 1.0, observer_time=0.0).bound
 
 
+@pytest.mark.slow
 def test_closed_loop_remark12_acdn_worst(runs):
     """Remark 12: ACDN's compensation vanishes at e → 0, leaving a residual tracking error (~d/λ) that
     ASDE's e^{−λ|e|}d̂ term removes; measured max |e_1| on [4, 5] s: ACDN 0.13, NBCDC 7e-4, ASDE 1e-5."""

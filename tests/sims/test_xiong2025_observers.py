@@ -135,6 +135,7 @@ def test_dfto_converges_from_errors_over_four_decades_and_each_channel_v_decreas
     assert np.all(v[-1] < floor)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case, limit", [("a", 1.2), ("b", 2.0)])
 def test_dfto_paper_gains_on_the_arm_with_a_static_leader(case, limit):
     # The arm at rest at the origin (u0 = 0): Remark 9's "within 1.2 s" holds for (a); (b) takes 1.85 s.
@@ -147,6 +148,7 @@ def test_dfto_paper_gains_on_the_arm_with_a_static_leader(case, limit):
     assert np.abs(tr.x[-1]).max() < 2e-3
 
 
+@pytest.mark.slow
 def test_dfto_paper_c3_cannot_dominate_the_input_of_this_arm():
     # Finding: Theorem 1 needs c_3 ≥ max|g_03 u_0|; for the arm tracking 2 sin(2.25t) that is ≈ 1.2e3
     # (leader_input_bound / M), not the paper's 10, and the estimates stay off by more than 1 rad.

@@ -141,6 +141,7 @@ def test_benchmark_spectral_cross_check() -> None:
     assert spectral_abscissa(BENCH_A0, BENCH_A1, [0.5 * h]) < 0
 
 
+@pytest.mark.slow
 def test_benchmark_scan_agrees_with_exact() -> None:
     scan = exact_delay_margin(BENCH_A0, BENCH_A1, method="spectral-scan")
     assert scan.method == "spectral-scan" and scan.status == "finite"
@@ -173,6 +174,7 @@ def test_delay_independent(A0: object, A1: object) -> None:
         assert spectral_abscissa(A0, A1, [h]) < 0
 
 
+@pytest.mark.slow
 def test_delay_independent_but_not_uniform() -> None:
     # det(A0 + zA1) = 0 at z = ±j: no crossing (s = 0 needs z = 1), but the
     # roots creep towards s = 0 as h grows.  ρ((jωI - A0)^{-1}A1) < 1 for
@@ -242,6 +244,7 @@ def stable_systems(draw: st.DrawFn) -> tuple[np.ndarray, np.ndarray]:
     return a0 - (alpha + c) * np.eye(n), a1
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, database=None, suppress_health_check=[HealthCheck.too_slow])
 @given(stable_systems())
 def test_margin_brackets_spectral_sign_change(system: tuple[np.ndarray, np.ndarray]) -> None:
@@ -303,6 +306,7 @@ def test_two_delays_with_zero_second_matrix_matches_single() -> None:
     assert abs(scan.margin - BENCH_MARGIN) <= 10 * scan.tolerance
 
 
+@pytest.mark.slow
 def test_two_delays_with_tiny_second_matrix_is_continuous() -> None:
     # A genuine two-delay system (no merging) next to the benchmark.
     eps = 1e-7

@@ -796,6 +796,7 @@ def ratio_table() -> list[tuple[str, str, float, float, float]]:
     return rows
 
 
+@pytest.mark.slow
 def test_ratio_table_never_below_one() -> None:
     rows = ratio_table()
     assert all(ratio >= 1 - TOL for *_, ratio in rows)
