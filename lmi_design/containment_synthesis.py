@@ -42,7 +42,7 @@ from lmi_design.lkf import (
 )
 from stability.errors import InfeasibleError
 
-__all__ = ["nominal_gains", "gain_factors", "gain_step_conditions", "GainFactors"]
+__all__ = ["nominal_gains", "gain_factors", "gain_step_conditions", "schur_gain_step", "GainFactors"]
 
 
 def nominal_gains(plant: ContainmentPlant, *, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
@@ -172,6 +172,19 @@ def gain_step_conditions(
     zero1, zero2 = np.zeros((plant.m, plant.n)), np.zeros((plant.n, plant.q))
     system = closed_loop(plant, zero1, zero2, multiplier=multiplier)
     layout = _Layout(system, 0)
+    return schur_gain_step(system, gain_factors(plant, layout), values, choice=choice, structure=structure,
+                           shapes={"G1": (plant.m, plant.n), "G2": (plant.n, plant.q)})
+
+
+def schur_gain_step(system, factors: dict[str, GainFactors], values: dict, *, choice: LKFChoice,
+                    structure: BlockStructure | None, shapes: dict[str, tuple[int, int]]) -> ConditionSet:
+    """Step B for any delay system affine in its gains: ``system`` at zero gains and the gains' factors.
+
+    ``factors[name]`` gives ``ẋ(G) − ẋ(0)`` and ``q(G) − q(0)`` as ``Σ U G Vᵀ`` in ζ coordinates of
+    the Jensen layout of ``system``; the result is the Schur complement of the module docstring in
+    the full variables ``shapes`` (name → rows, columns).
+    """
+    layout = _Layout(system, 0)
     base = build_lkf_conditions(system, choice, structure=structure)
     phi = next(c for c in base.conditions if c.name == "Phi<0")
     Phi0 = evaluate_float(phi, values)
@@ -203,8 +216,8 @@ def gain_step_conditions(
     x_start, _ = layout.offsets[("x",)]
     P_rows = np.zeros((nz, size_x))
     P_rows[x_start : x_start + size_x] = P  # Πᵀ P with Π selecting x in ζ
-    for name, factors in gain_factors(plant, layout).items():
-        for U, V in factors.state:
+    for name, gain in factors.items():
+        for U, V in gain.state:
             left = np.zeros((total, U.shape[1]))
             left[:nz] = P_rows @ U
             for i, (h_i, R_i) in enumerate(zip(h, R)):
@@ -212,13 +225,13 @@ def gain_step_conditions(
             right = np.zeros((total, V.shape[1]))
             right[:nz] = V
             terms.append(Term(name, left, right, hermitian=True))
-        for U, V in factors.uncertainty:
+        for U, V in gain.uncertainty:
             left = np.zeros((total, U.shape[1]))
             left[rows_q] = theta @ U
             right = np.zeros((total, V.shape[1]))
             right[:nz] = V
             terms.append(Term(name, left, right, hermitian=True))
-    variables = (Variable("G1", plant.m, plant.n, "full"), Variable("G2", plant.n, plant.q, "full"))
+    variables = tuple(Variable(name, rows, cols, "full") for name, (rows, cols) in shapes.items())
     condition = MatrixCondition("Schur<0", total, tuple(terms), "negative",
                                 "Schur complement of Φ(G) ≺ 0 for fixed LKF matrices (derivation (C8), step B)")
     return ConditionSet(variables, (condition,), ("step B of the alternating gain synthesis",))
