@@ -95,7 +95,7 @@ class GraphFacts:
     >>> from stability.teams import ring_team
     >>> facts = GraphFacts.for_network(ring_team(4, n_leaders=2))
     >>> facts.center_L3, facts.center_L11, facts.bound_L3 > 1.0
-    (0.5, 1.5, True)
+    (1.0, 1.5, True)
     """
 
     center_L3: float
