@@ -40,8 +40,16 @@ from lmi_design.designs._closed_form import field_claims
 from lmi_design.designs._common import check_keys, largest_accepted, round_up, same_json, section_claims
 from lmi_design.conditions import ConditionSet, MatrixCondition, Term
 from lmi_design.containment import ContainmentPlant, closed_loop
-from lmi_design.containment_synthesis import gain_step_conditions, nominal_gains
-from lmi_design.lkf import BlockStructure, LKFChoice, build_lkf_conditions, lyapunov_matrix, lyapunov_terms
+from lmi_design.containment_synthesis import nominal_gains
+from lmi_design.designs._containment_formulations import (
+    AUTO_FULL_STATES,
+    FORMULATIONS,
+    Formulation,
+    formulation_for,
+    graph_weights,
+    resolve_formulation,
+    structure_for,
+)
 from lmi_design.registry import Claim, DesignEntry, Rebuilt
 from lmi_design.solve import DEFAULT_SOLVER, SOLVERS, solve_conditions
 from stability._checks import grid_steps, nested_floats, prefixed, real_array
@@ -63,6 +71,7 @@ __all__ = [
     "synthesise",
     "graph_weights",
     "structure_for",
+    "FORMULATIONS",
     "LYAPUNOV_FORMS",
     "DESIGN",
 ]
@@ -78,8 +87,8 @@ _SECTIONS = {
     "nonlinearity": {"kind", "gain", "lipschitz"},
     "delays": {"tau1", "tau2"},
     "network": {"followers", "leaders", "edges"},
-    "design": {"solver", "lyapunov", "multiplier", "decay", "iterations", "margin", "nominal_scale", "G1", "G2",
-               "leader_spread"},
+    "design": {"solver", "formulation", "lyapunov", "multiplier", "decay", "iterations", "margin", "nominal_scale",
+               "G1", "G2", "leader_spread"},
     "simulation": {"t_end", "dt", "x0", "phi0", "uncertainty", "observer"},
 }
 _REQUIRED = {"system": ("A", "B", "C", "D"), "uncertainty": ("E", "F1", "F2"), "delays": ("tau1", "tau2"),
@@ -131,10 +140,17 @@ class DesignOptions:
     ----------
     solver : str
         One of :data:`lmi_design.solve.SOLVERS`.
+    formulation : {"full", "scaled", "auto"}
+        The condition: ``full``, the team's LMI of 10·M·n rows (docs/derivations/containment_delay.md
+        (C6)); ``scaled``, one agent's LMI and two graph facts, the same size for any team
+        (docs/derivations/containment_scaled.md); ``auto`` (default) picks ``full`` up to 2·M·n = 32
+        closed-loop states and ``scaled`` above. A spec holds the resolved choice.
     lyapunov : {"paper", "blocks", "full"}
-        Structure of the LKF matrices (:data:`LYAPUNOV_FORMS`).
+        Structure of the LKF matrices of the full condition (:data:`LYAPUNOV_FORMS`); the scaled
+        condition's agent matrices are unstructured.
     multiplier : {"diagonal", "full", "scalar"}
-        How the δ scalars of Lemma 2 are chosen: one per agent block, a full commuting Θ, or one δ.
+        How the δ scalars of Lemma 2 are chosen in the full condition: one per agent block, a full
+        commuting Θ, or one δ (the scaled condition has one per uncertainty block, derivation (S4)).
     decay : float
         Decay rate α > 0 proved by the functional.
     iterations : int
@@ -151,6 +167,7 @@ class DesignOptions:
     """
 
     solver: str = DEFAULT_SOLVER
+    formulation: str = "auto"
     lyapunov: str = "blocks"
     multiplier: str = "diagonal"
     decay: float = 0.02
@@ -164,6 +181,9 @@ class DesignOptions:
     def __post_init__(self) -> None:
         if self.solver not in SOLVERS:
             raise SpecError("design.solver", f"expected one of {', '.join(SOLVERS)}, got {self.solver!r}")
+        if self.formulation not in FORMULATIONS:
+            raise SpecError("design.formulation",
+                            f"expected one of {', '.join(FORMULATIONS)}, got {self.formulation!r}")
         if self.lyapunov not in LYAPUNOV_FORMS:
             raise SpecError("design.lyapunov", f"expected one of {', '.join(LYAPUNOV_FORMS)}, got {self.lyapunov!r}")
         if self.multiplier not in MULTIPLIERS:
@@ -258,12 +278,18 @@ class ContainmentDelaySpec:
         # closed loop's 2·M·n states, which every LKF matrix of the design has (squared, exact).
         A = real_array(system["A"], "system.A", (None, None), square=True, limit=("max_states", "states"))
         network = _network(config["network"])
-        check_size(2 * network.n_followers * A.shape[0], "max_states", "network.followers",
-                   "closed-loop states (2 × followers × n)")
+        design = dict(config.get("design", {}))
+        formulation = DesignOptions(formulation=design.get("formulation", "auto")).formulation
+        if formulation == "full" or (formulation == "auto" and 2 * network.n_followers * A.shape[0] <= AUTO_FULL_STATES):
+            # the full condition's LKF matrices have the closed loop's 2·M·n rows (squared, exact)
+            check_size(2 * network.n_followers * A.shape[0], "max_states", "network.followers",
+                       "closed-loop states (2 × followers × n) of the full condition (design.formulation = 'scaled' "
+                       "does not grow with the team)")
         plant = ContainmentPlant(A=A, B=system["B"], C=system["C"], D=system["D"], E=unc["E"],
                                  F1=unc["F1"], F2=unc["F2"], lipschitz=nonlinearity.lipschitz,
                                  tau1=delays["tau1"], tau2=delays["tau2"], network=network)
-        options = DesignOptions(**config.get("design", {}))
+        design["formulation"] = resolve_formulation(formulation, plant)
+        options = DesignOptions(**design)
         if options.G1 is not None:
             closed_loop(plant, options.G1, options.G2)  # dimension check of the fixed gains, naming gains.G1/G2
         simulation = SimulationSetup(**config.get("simulation", {}))
@@ -279,7 +305,8 @@ class ContainmentDelaySpec:
     def to_dict(self) -> dict:
         """The certificate's ``problem`` field: every matrix, the edge list, the delays, the options."""
         p = self.plant
-        options = {"solver": self.options.solver, "lyapunov": self.options.lyapunov,
+        options = {"solver": self.options.solver, "formulation": self.options.formulation,
+                   "lyapunov": self.options.lyapunov,
                    "multiplier": self.options.multiplier, "decay": self.options.decay,
                    "iterations": self.options.iterations, "margin": self.options.margin,
                    "nominal_scale": self.options.nominal_scale}
@@ -315,51 +342,28 @@ class ContainmentDelaySpec:
         return replace(self, options=replace(self.options, G1=np.asarray(G1).tolist(), G2=np.asarray(G2).tolist()))
 
 
-def graph_weights(L11: np.ndarray) -> tuple[float, ...]:
-    """Weights ``q_k = η_k/ξ_k`` (``ξ = L11⁻¹1``, ``η = L11⁻ᵀ1``), for which ``QL11 + L11ᵀQ ≻ 0``."""
-    ones = np.ones(L11.shape[0])
-    xi, eta = np.linalg.solve(L11, ones), np.linalg.solve(L11.T, ones)
-    q = eta / xi
-    return tuple(float(v) for v in q / q.max())
+def _formulation(spec: ContainmentDelaySpec, decision: Mapping[str, Any] | None = None) -> Formulation:
+    return formulation_for(spec.plant, spec.options, decision)
 
 
-def structure_for(plant: ContainmentPlant, lyapunov: str) -> BlockStructure | None:
-    """The :class:`BlockStructure` of a Lyapunov form (``None`` for ``"full"``)."""
-    M, n = plant.M, plant.n
-    if lyapunov == "full":
-        return None
-    weights = graph_weights(plant.network.L11)
-    if lyapunov == "paper":
-        return BlockStructure(((M, n, "P1"), (M, n, "P1")), aligned=(("P1", plant.B),), weights=(weights, weights))
-    return BlockStructure(((M, n, "e"), (M, n, "obs")), weights=(weights, weights))
-
-
-def _choice(spec: ContainmentDelaySpec) -> LKFChoice:
-    return LKFChoice("jensen", decay=spec.options.decay)
-
-
-def _bound_conditions(spec: ContainmentDelaySpec, rho: float, c_transient: float) -> tuple[MatrixCondition, ...]:
-    # P ⪰ ρI (so V ≥ ρ‖β‖²) and P + Σ h_i S_i ⪯ c I (so V(0) ≤ c‖β(0)‖² for a constant history).
-    size = 2 * spec.plant.M * spec.plant.n
-    structure = structure_for(spec.plant, spec.options.lyapunov)
+def _bound_conditions(spec: ContainmentDelaySpec, form: Formulation, rho: float,
+                      c_transient: float) -> tuple[MatrixCondition, ...]:
+    # P ⪰ ρI (so V ≥ ρ‖β‖²) and P + Σ h_i S_i ⪯ c I (so V(0) ≤ c‖β(0)‖² for a constant history); for the
+    # scaled condition P is one agent's block of the team's I ⊗ P, which has the same eigenvalues.
+    size = form.size
     identity = np.eye(size)
     floor = MatrixCondition(
-        "P>rho", size, tuple(lyapunov_terms("P", size, structure=structure))
+        "P>rho", size, tuple(form.lyapunov_terms("P"))
         + (Term(None, identity, identity, scale=-Fraction(rho)),), "positive",
         "P − ρI ≻ 0: V ≥ ρ‖β‖² (the floor in κ and c, bounds.lyapunov_floor)")
     terms = [Term(None, identity, identity, scale=Fraction(c_transient))]
-    terms += lyapunov_terms("P", size, structure=structure, scale=-1)
+    terms += form.lyapunov_terms("P", scale=-1)
     for i, h in enumerate((spec.plant.tau2, spec.plant.tau1)):
-        terms += lyapunov_terms(f"S{i + 1}", size, structure=structure, scale=-Fraction(h))
+        terms += form.lyapunov_terms(f"S{i + 1}", scale=-Fraction(h))
     ceiling = MatrixCondition("transient", size, tuple(terms), "positive",
                               "cI − P − Σ h_i S_i ≻ 0: V(0) ≤ c‖β(0)‖² for a constant history "
                               "(c = bounds.transient_constant)")
     return floor, ceiling
-
-
-def _lkf_conditions(spec: ContainmentDelaySpec, G1: Any, G2: Any) -> ConditionSet:
-    system = closed_loop(spec.plant, G1, G2, multiplier=spec.options.multiplier)
-    return build_lkf_conditions(system, _choice(spec), structure=structure_for(spec.plant, spec.options.lyapunov))
 
 
 #: The bounds that are stated constants, each proved by its matrix condition (:func:`_bound_conditions`).
@@ -412,6 +416,11 @@ def _assumptions(spec: ContainmentDelaySpec) -> list:
         {"name": "constant initial history",
          "statement": "transient bound c·e^{−αt}‖β(0)‖ assumes x, φ constant on [−max τ, 0]"},
     ]
+    if spec.options.formulation == "scaled":
+        out.append({"name": "graph interaction bounds",
+                    "statement": "‖cI − L‖₂ ≤ ν for (c, ν) = (decision.center_L3, decision.bound_L3) and "
+                                 "(decision.center_L11, decision.bound_L11): proved by the conditions graph_L3, "
+                                 "graph_L11 (ν² > ‖N‖₁‖N‖∞ exactly, docs/derivations/containment_scaled.md (S2))"})
     if spec.options.leader_spread is not None:
         out.append({"name": "leader spread", "statement": "max_{i,j leaders} ‖x_i(t) − x_j(t)‖ ≤ Δ for all t",
                     "value": spec.options.leader_spread})
@@ -420,12 +429,15 @@ def _assumptions(spec: ContainmentDelaySpec) -> list:
 
 def _guarantee_record(spec: ContainmentDelaySpec) -> dict:
     """The ``checks`` entry saying in words what the verified conditions prove (recomputed whole by verify)."""
+    scaled = spec.options.formulation == "scaled"
+    coordinates = "β = (e, φ) (φ the observers' states)" if scaled else "β = (e, φ̃)"
+    where = "containment_scaled.md (S4)" if scaled else "containment_delay.md (C7)"
     return {"name": "guarantee", "verdict": "INFO",
-            "value": ("‖β(t)‖ ≤ transient_gain·e^{−αt}‖β(0)‖ + ultimate_gain·sup‖d‖ with β = (e, φ̃), e_k = x_k − "
+            "value": (f"‖β(t)‖ ≤ transient_gain·e^{{−αt}}‖β(0)‖ + ultimate_gain·sup‖d‖ with {coordinates}, e_k = x_k − "
                       "Σ W_ki x_i (so dist(x_k, hull) ≤ ‖β‖) and ‖d‖ ≤ √M·ℓ·spread(leaders); containment is "
                       "asymptotic when the leaders' spread tends to 0, and within radius_per_leader_spread·Δ for a "
                       "spread bounded by Δ"),
-            "meaning": "what the verified conditions prove (docs/derivations/containment_delay.md (C7))"}
+            "meaning": f"what the verified conditions prove (docs/derivations/{where})"}
 
 
 @dataclass
@@ -436,8 +448,8 @@ class _Iterate:
     conditions: ConditionSet
 
 
-def _step_a(spec: ContainmentDelaySpec, G1, G2, solver: str) -> _Iterate:
-    conditions = _lkf_conditions(spec, G1, G2)
+def _step_a(form: Formulation, G1, G2, solver: str) -> _Iterate:
+    conditions = form.lkf_conditions(G1, G2)
     return _Iterate(np.asarray(G1, float), np.asarray(G2, float), solve_conditions(conditions, solver=solver), conditions)
 
 
@@ -447,8 +459,9 @@ def synthesise(spec: ContainmentDelaySpec, *, solver: str | None = None,
     solver = solver or spec.options.solver
     say = progress or (lambda message: None)
     history: list[dict] = []
+    form = _formulation(spec)
     if spec.options.G1 is not None:
-        best = _step_a(spec, spec.options.G1, spec.options.G2, solver)
+        best = _step_a(form, spec.options.G1, spec.options.G2, solver)
         history.append({"step": "A", "margin": best.result.margin, "gains": "fixed"})
         return best, history
     start = time.perf_counter()
@@ -460,7 +473,7 @@ def synthesise(spec: ContainmentDelaySpec, *, solver: str | None = None,
                   ("zero", np.zeros((spec.plant.m, spec.plant.n)), np.zeros((spec.plant.n, spec.plant.q)))]
     best = current = None
     for label, G1, G2 in candidates:
-        current = _step_a(spec, G1, G2, solver)
+        current = _step_a(form, G1, G2, solver)
         history.append({"step": "A", "iteration": 0, "start": label, "margin": current.result.margin})
         say(f"start {label}: margin {current.result.margin:.3g} ({time.perf_counter() - start:.1f} s)")
         if best is None or current.result.margin > best.result.margin:
@@ -468,16 +481,13 @@ def synthesise(spec: ContainmentDelaySpec, *, solver: str | None = None,
         if current.result.strictly_feasible:
             break
     current = best
-    structure = structure_for(spec.plant, spec.options.lyapunov)
     for iteration in range(1, spec.options.iterations + 1):
         if not current.result.strictly_feasible:
             break  # step B needs R_i, Θ ≻ 0 from a feasible step A
-        gain_step = gain_step_conditions(spec.plant, current.result.values, choice=_choice(spec), structure=structure,
-                                         multiplier=spec.options.multiplier)
-        step_b = solve_conditions(gain_step, solver="cvxopt-direct")
+        step_b = solve_conditions(form.gain_step(current.result.values), solver="cvxopt-direct")
         if not step_b.values:
             break
-        candidate = _step_a(spec, step_b.values["G1"], step_b.values["G2"], solver)
+        candidate = _step_a(form, step_b.values["G1"], step_b.values["G2"], solver)
         history.append({"step": "B+A", "iteration": iteration, "margin": candidate.result.margin})
         say(f"iteration {iteration}: margin {candidate.result.margin:.3g} ({time.perf_counter() - start:.1f} s)")
         if candidate.result.margin <= best.result.margin * (1 + 1e-3):
@@ -501,20 +511,18 @@ def draft_certificate(spec: ContainmentDelaySpec, decision: Mapping[str, Any],
     """
     from lmi_design.verify import condition_check
 
+    form = _formulation(spec, decision)
     values = {name: np.asarray(value, dtype=np.float64) for name, value in decision.items()}
-    size = 2 * spec.plant.M * spec.plant.n
-    structure = structure_for(spec.plant, spec.options.lyapunov)
-    P = lyapunov_matrix(values, "P", size, structure=structure)
-    S_sum = sum(h * lyapunov_matrix(values, f"S{i + 1}", size, structure=structure)
-                for i, h in enumerate((spec.plant.tau2, spec.plant.tau1)))
+    P = form.lyapunov(values, "P")
+    S_sum = sum(h * form.lyapunov(values, f"S{i + 1}") for i, h in enumerate((spec.plant.tau2, spec.plant.tau1)))
     # Round ρ down and c up to short decimals: they are stated numbers, proved by the two extra conditions.
     rho = float(f"{0.999 * np.linalg.eigvalsh(P)[0]:.6g}")
     c_transient = float(f"{1.001 * np.linalg.eigvalsh(P + S_sum)[-1]:.6g}")
     gamma = float(values["gamma_disturbance"].ravel()[0])
     bounds = {"lyapunov_floor": rho, "transient_constant": c_transient,
               **_derived_bounds(spec, gamma, rho, c_transient)}
-    conditions = (_lkf_conditions(spec, decision["G1"], decision["G2"]).conditions
-                  + _bound_conditions(spec, rho, c_transient))
+    conditions = (form.lkf_conditions(decision["G1"], decision["G2"]).conditions
+                  + _bound_conditions(spec, form, rho, c_transient) + form.extra_conditions())
     return Certificate.create(
         design="containment-delay", problem=spec.to_dict(), decision=dict(decision),
         gains={"G1": decision["G1"], "G2": decision["G2"]}, bounds=bounds, assumptions=_assumptions(spec),
@@ -553,6 +561,7 @@ def design(spec: ContainmentDelaySpec, *, solver: str | None = None,
                               f"{result.status.value}, margin {result.margin:.3g}){which}; {hint}")
     decision = {name: value.tolist() for name, value in result.values.items()}
     decision["G1"], decision["G2"] = best.G1.tolist(), best.G2.tolist()
+    decision.update(_formulation(spec).decision_extras())
     draft = draft_certificate(spec, decision, dict(result.to_dict(), synthesis=history))
     report = verify(draft)
     if not report.verified:
@@ -592,12 +601,17 @@ def rebuild(certificate: Certificate) -> Rebuilt:
     except KeyError as exc:
         raise SpecError(f"decision.{exc.args[0]}", "missing") from exc
     rho, c_transient = (_stated_constant(certificate.bounds, key) for key in STATED_CONSTANTS)
-    lkf = _lkf_conditions(spec, G1, G2)
-    conditions = ConditionSet(lkf.variables, lkf.conditions + _bound_conditions(spec, rho, c_transient), lkf.notes)
+    form = _formulation(spec, certificate.decision)  # a scaled certificate's graph facts: stated, proved below
+    extras = {key: decision.pop(key) for key in form.decision_extras()}
+    lkf = form.lkf_conditions(G1, G2)
+    conditions = ConditionSet(lkf.variables, lkf.conditions + _bound_conditions(spec, form, rho, c_transient)
+                              + form.extra_conditions(), lkf.notes)
     values = conditions.check_values(decision)
     # G1, G2 are no variable of the conditions but their coefficients (closed_loop read them, shape and
     # finiteness checked): listed with the values, so that verify counts them as re-derived.
     values.update(G1=np.asarray(G1, dtype=np.float64), G2=np.asarray(G2, dtype=np.float64))
+    # the graph facts are coefficients of the agent condition and proved by graph_L3, graph_L11
+    values.update({key: np.asarray(value, dtype=np.float64) for key, value in extras.items()})
     gamma = float(values["gamma_disturbance"][0, 0])
     claims = section_claims(certificate, spec.to_dict(), _assumptions(spec))
     claims += field_claims("gains", certificate.gains, {"G1": G1, "G2": G2},

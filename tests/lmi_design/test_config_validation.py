@@ -110,8 +110,10 @@ def _billion_followers(design: str) -> str:
      "topologies.followers: agents (followers + leaders) 1000000004 exceeds the limit of 200 (--max-agents"),
     ("containment-delay", _billion_followers("containment-delay"),
      "network.followers: agents (followers + leaders) 1000000003 exceeds the limit of 200 (--max-agents"),
-    ("containment-delay", _billion_followers("containment-delay").replace("followers = 1000000000", "followers = 40"),
-     "network.followers: closed-loop states (2 × followers × n) 160 exceeds the limit of 64"),
+    # the full condition's LMI has the closed loop's 2·M·n rows: limited; the scaled one does not grow with M
+    ("containment-delay", _billion_followers("containment-delay").replace("followers = 1000000000", "followers = 40")
+     .replace("[design]", '[design]\nformulation = "full"'),
+     "network.followers: closed-loop states (2 × followers × n) of the full condition"),
     ("consensus-asde", to_toml({"graph": {"adjacency": [[0.0] * 250] * 250, "pinning": [1.0] * 250}}),
      "graph.adjacency: agents (followers + the leader) 251 exceeds the limit of 200"),
     ("attitude-selftriggered", to_toml({"graph": {"adjacency": [[0.0] * 250] * 250, "pinning": [1.0] * 250}}),
