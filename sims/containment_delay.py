@@ -24,7 +24,7 @@ import numpy as np
 
 from sims.containment import ContainmentRun, ContainmentScenario, containment_metrics, simulate_containment, \
     zhou2025_uncertainty
-from sims.containment_lyapunov import linear_part, lyapunov_trace
+from sims.containment_lyapunov import error_coordinates, linear_part, lyapunov_trace
 from sims.containment_plots import (
     plot_containment_error,
     plot_hull_comparison,
@@ -84,11 +84,11 @@ def scenario_from_certificate(certificate: Any, *, G1: Any = None, G2: Any = Non
     return scenario, {"t_end": setup.t_end, "dt": setup.dt}
 
 
-def _bound_check(run: ContainmentRun, bounds: dict) -> dict:
-    # ‖e_k(t)‖ ≤ ‖β(t)‖ ≤ c e^{−αt}‖β(0)‖ + κ √M ℓ Δ_max (certificate statement, module docstring).
+def _bound_check(run: ContainmentRun, bounds: dict, beta0: float) -> dict:
+    # ‖e_k(t)‖ ≤ ‖β(t)‖ ≤ c e^{−αt}‖β(0)‖ + κ √M ℓ Δ_max (certificate statement, module docstring), with
+    # β(0) in the coordinates of the certificate's condition ((e, φ̃) full, (e, φ) scaled).
     if "transient_gain" not in bounds:
         return {}
-    beta0 = math.sqrt(float(np.sum(run.hull_deviation[0] ** 2) + np.sum(run.observer_error[0] ** 2)))
     spread = float(np.max(run.leader_spread))
     envelope = bounds["transient_gain"] * np.exp(-bounds["decay_rate"] * run.t) * beta0 \
         + bounds["radius_per_leader_spread"] * spread
@@ -125,7 +125,9 @@ def simulate_certificate(certificate: Any, *, out_dir: str | os.PathLike | None 
     run = simulate_containment(scenario, dt=setup["dt"], t_end=horizon)
     metrics: dict[str, Any] = {"design": DESIGN_NAME, "t_end": float(horizon),
                                "observer": scenario.observer, **containment_metrics(run)}
-    metrics.update(_bound_check(run, certificate.bounds))
+    formulation = certificate.problem.get("design", {}).get("formulation", "full")
+    beta0 = float(np.linalg.norm(error_coordinates(run, scenario.plant.network, formulation=formulation)[0]))
+    metrics.update(_bound_check(run, certificate.bounds, beta0))
     figures = {
         "containment_error.png": lambda path: plot_containment_error(run, path),
         "observer_error.png": lambda path: plot_observer_error(run, path),

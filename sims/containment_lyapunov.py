@@ -10,8 +10,10 @@ verified LMI bounds (docs/derivations/lkf.md (3) with the decay weights of (10))
            \dot\beta^\top R_i \dot\beta \, ds\, d\theta ,
 
 with delays ``(h_1, h_2) = (τ2, τ1)`` and ``β = (e, φ̃)`` the hull deviation and observer error of
-docs/derivations/containment_delay.md (C3), computed here from the agents' and observers' states
-alone. The double integral is written as the single integral
+docs/derivations/containment_delay.md (C3) for a certificate of the full condition, or
+``β_k = (e_k, φ_k)`` agent by agent with ``P`` acting on each agent's block (``V = Σ_k V_k``,
+docs/derivations/containment_scaled.md (S4)) for a scaled one, computed here from the agents' and
+observers' states alone. The double integral is written as the single integral
 ``h_i ∫_{t−h_i}^{t} (s − t + h_i) e^{2α(s−t)} β̇ᵀR_iβ̇ ds`` (order of integration exchanged).
 
 ``β̇`` is taken from the recorded trajectory by second-order differences, not from the certificate's
@@ -70,12 +72,13 @@ class LyapunovTrace:
         return float(np.max(np.diff(weighted)) / weighted[0]) if weighted[0] > 0 else 0.0
 
 
-def error_coordinates(run: ContainmentRun, network: Network) -> np.ndarray:
-    """``β(t) = (e, φ̃)`` of every recorded time, stacked follower by follower (shape ``(T, 2Mn)``).
+def error_coordinates(run: ContainmentRun, network: Network, *, formulation: str = "full") -> np.ndarray:
+    """``β(t)`` of every recorded time in the coordinates of a certificate's ``formulation`` (shape ``(T, 2Mn)``).
 
-    ``e = x_F − (W ⊗ I)x_L`` with ``W = −L11⁻¹L12``, ``ε = (L11 ⊗ I)e``, ``φ̃ = ε − φ``
-    (derivation (C3)), from the run's states, by the same :func:`sims.containment.error_vectors` that
-    gives the run its hull deviations.
+    ``full``: ``(e, φ̃)`` — all hull deviations, then all observer errors; ``scaled``: ``(e_k, φ_k)``
+    agent by agent (the observers' own states). ``e = x_F − (W ⊗ I)x_L`` with ``W = −L11⁻¹L12``,
+    ``ε = (L11 ⊗ I)e``, ``φ̃ = ε − φ`` (derivation (C3)), from the run's states, by the same
+    :func:`sims.containment.error_vectors` that gives the run its hull deviations.
     """
     M = network.n_followers
     if run.x.shape[1] != network.n_agents or run.phi.shape[1] != M:
@@ -83,7 +86,21 @@ def error_coordinates(run: ContainmentRun, network: Network) -> np.ndarray:
                                f"{run.x.shape} and observers {run.phi.shape}")
     eps, e = error_vectors(run.x, network)
     T = run.t.size
+    if formulation == "scaled":
+        return np.concatenate([e, run.phi], axis=2).reshape(T, -1)
+    if formulation != "full":
+        raise SpecError("formulation", f"expected 'full' or 'scaled', got {formulation!r}")
     return np.concatenate([e.reshape(T, -1), (eps - run.phi).reshape(T, -1)], axis=1)
+
+
+def _quadratic(vectors: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+    # xᵀ X x for every row; a matrix of one agent's size acts on every agent's block (I ⊗ X, never formed)
+    T, size = vectors.shape
+    block = matrix.shape[0]
+    if block == size:
+        return np.einsum("ti,ij,tj->t", vectors, matrix, vectors)
+    blocks = vectors.reshape(T, size // block, block)
+    return np.einsum("tki,ij,tkj->t", blocks, matrix, blocks)
 
 
 def _window_integral(t: np.ndarray, grid: np.ndarray, integrand: np.ndarray, h: float) -> np.ndarray:
@@ -111,23 +128,22 @@ def lyapunov_trace(certificate: Any, run: ContainmentRun) -> LyapunovTrace:
     SpecError
         For another design's certificate, or a run of other dimensions or with non-uniform times.
     """
-    from lmi_design.designs.containment_delay import ContainmentDelaySpec, structure_for
-    from lmi_design.lkf import lyapunov_matrix
+    from lmi_design.designs.containment_delay import ContainmentDelaySpec, formulation_for
 
     if getattr(certificate, "design", None) != "containment-delay":
         raise SpecError("design", f"expected a 'containment-delay' certificate, got {getattr(certificate, 'design', None)!r}")
     spec = ContainmentDelaySpec.from_dict(certificate.problem)
     plant = spec.plant
-    beta = error_coordinates(run, plant.network)
+    form = formulation_for(plant, spec.options, certificate.decision)
+    beta = error_coordinates(run, plant.network, formulation=form.name)
     t = np.asarray(run.t, dtype=float)
     steps = np.diff(t)
     if t[0] != 0.0 or t.size < 3 or not np.allclose(steps, steps[0], rtol=1e-9, atol=0.0):
         raise SpecError("run", "expected uniform recorded times from 0 (record_every=1)")
     dt = float(steps[0])
     size = beta.shape[1]
-    structure = structure_for(plant, spec.options.lyapunov)
     values = {name: np.asarray(value, dtype=float) for name, value in certificate.decision.items()}
-    P = lyapunov_matrix(values, "P", size, structure=structure)
+    P = form.lyapunov(values, "P")
     delays = (plant.tau2, plant.tau1)
     alpha = spec.options.decay
     # Prepend the constant history on a grid of the same step, far enough back for the longest delay.
@@ -141,15 +157,14 @@ def lyapunov_trace(certificate: Any, run: ContainmentRun) -> LyapunovTrace:
     beta_dot = np.gradient(beta, t, axis=0, edge_order=2)
     beta_dot[0] = (beta[1] - beta[0]) / dt  # one-sided at the jump
     beta_dot_ext = np.concatenate([np.zeros((history + 1, size)), beta_dot])
-    quadratic = np.einsum("ti,ij,tj->t", beta, P, beta)
+    quadratic = _quadratic(beta, P)
     decay_factor = np.exp(-2 * alpha * t)  # e^{2α(s−t)} = e^{2αs} e^{−2αt}
     single = np.zeros_like(t)
     double = np.zeros_like(t)
     for i, h in enumerate(delays):
-        S = lyapunov_matrix(values, f"S{i + 1}", size, structure=structure)
-        R = lyapunov_matrix(values, f"R{i + 1}", size, structure=structure)
-        f_S = np.exp(2 * alpha * t_S) * np.einsum("ti,ij,tj->t", beta_ext, S, beta_ext)
-        f_R = np.exp(2 * alpha * t_R) * np.einsum("ti,ij,tj->t", beta_dot_ext, R, beta_dot_ext)
+        S, R = form.lyapunov(values, f"S{i + 1}"), form.lyapunov(values, f"R{i + 1}")
+        f_S = np.exp(2 * alpha * t_S) * _quadratic(beta_ext, S)
+        f_R = np.exp(2 * alpha * t_R) * _quadratic(beta_dot_ext, R)
         single += decay_factor * _window_integral(t, t_S, f_S, h)
         # h ∫ (s − t + h) w(s) g(s) ds = h [∫ s w g − (t − h) ∫ w g]
         double += h * decay_factor * (_window_integral(t, t_R, t_R * f_R, h) - (t - h) * _window_integral(t, t_R, f_R, h))

@@ -71,6 +71,7 @@ __all__ = [
     "synthesise",
     "graph_weights",
     "structure_for",
+    "formulation_for",
     "FORMULATIONS",
     "LYAPUNOV_FORMS",
     "DESIGN",
@@ -468,9 +469,11 @@ def synthesise(spec: ContainmentDelaySpec, *, solver: str | None = None,
     # Starting points in order: the Riccati design, a lower-gain one, and no feedback at all (which is
     # the feasible start when A is Hurwitz and high gains only hurt under the delays).
     scale = spec.options.nominal_scale
-    candidates = [(f"riccati c={scale:g}", *nominal_gains(spec.plant, scale=scale)),
-                  (f"riccati c={scale / 4:g}", *nominal_gains(spec.plant, scale=scale / 4)),
-                  ("zero", np.zeros((spec.plant.m, spec.plant.n)), np.zeros((spec.plant.n, spec.plant.q)))]
+    # A ladder of lower gains before none: on a large team the interaction bounds of the scaled condition
+    # grow with the degrees, and the coupling it tolerates shrinks with them (measured: the 64-follower
+    # example needs c/16). Only the first strictly feasible start is solved to the end.
+    candidates = [(f"riccati c={scale / 4 ** k:g}", *nominal_gains(spec.plant, scale=scale / 4 ** k)) for k in range(4)]
+    candidates.append(("zero", np.zeros((spec.plant.m, spec.plant.n)), np.zeros((spec.plant.n, spec.plant.q))))
     best = current = None
     for label, G1, G2 in candidates:
         current = _step_a(form, G1, G2, solver)
@@ -689,6 +692,7 @@ DESIGN = DesignEntry(
     rebuild=rebuild,
     example="containment_delay_zhou2025.toml",
     scenario="sims.containment_delay",
-    examples={"zhou2025": "containment_delay_zhou2025.toml", "oscillator": "containment_delay_oscillator.toml"},
+    examples={"zhou2025": "containment_delay_zhou2025.toml", "oscillator": "containment_delay_oscillator.toml",
+              "team64": "containment_delay_team64.toml"},
     restate=lambda certificate, spec: draft_certificate(spec, certificate.decision, certificate.solver),
 )
