@@ -1,5 +1,13 @@
 """containment-delay at scale: certification and simulation, side by side in one run.
 
+Part 0, **formulations** (issue 20). Design + verify (the whole synthesis, then ``design-gains verify``)
+of the paper's example and of teams of M = 64, 256 and 1,000 followers (``stability.teams`` random
+graphs, 3 leaders up to M = 256, 20 at M = 1,000), with ``design.formulation`` = ``full`` (the team's LMI,
+``blocks`` structure) and ``scaled`` (one agent's LMI and two graph facts), each in its own process
+under the memory cap; then the **conservatism** of the scaled condition: the largest τ2 each condition
+certifies (``max_delay``, bisection to 1e-3) for the same gains — those the scaled synthesis designs on
+that graph, and on the paper's graph also the printed ones — and their ratio.
+
 Part 1, **certification** (build + solve + verify). The zhou2025 agents on random directed graphs with
 M = 8, 16, 32, 64 followers and 3 leaders (a directed ring through the followers, M more random
 follower edges, each leader heard by M/4 random followers: every follower is reached by a leader, so
@@ -41,17 +49,10 @@ PRINTED_G1, PRINTED_G2 = [[0.0194, 0.0383]], [[-0.0768], [0.3482]]
 
 
 def random_edges(n_followers: int, n_leaders: int, seed: int) -> list[list[float]]:
-    """Directed ring + n_followers random follower edges + each leader → max(1, M/4) followers (1-based)."""
-    rng = np.random.default_rng(seed)
-    pairs = {(k, (k - 1) % n_followers) for k in range(n_followers)}
-    while len(pairs) < 2 * n_followers:
-        receiver, sender = (int(v) for v in rng.integers(0, n_followers, 2))
-        if receiver != sender:
-            pairs.add((receiver, sender))
-    for leader in range(n_leaders):
-        for follower in rng.choice(n_followers, max(1, n_followers // 4), replace=False):
-            pairs.add((int(follower), n_followers + leader))
-    return [[receiver + 1, sender + 1, 1.0] for receiver, sender in sorted(pairs)]
+    """Directed ring + n_followers random follower edges + each leader → ⌈M/4⌉ followers (1-based)."""
+    from stability.teams import team_edges
+
+    return team_edges("random", n_followers, n_leaders=n_leaders, seed=seed)
 
 
 def _zhou2025_config() -> dict:
@@ -60,14 +61,110 @@ def _zhou2025_config() -> dict:
     return tomllib.loads(example_text("containment-delay", "zhou2025"))
 
 
-def _spec(n_followers: int, n_leaders: int = 3):
+def _spec(n_followers: int, n_leaders: int = 3, formulation: str = "full"):
     from lmi_design.designs.containment_delay import ContainmentDelaySpec
+    from stability.limits import using
 
     config = _zhou2025_config()
     config["network"] = {"followers": n_followers, "leaders": n_leaders,
                          "edges": random_edges(n_followers, n_leaders, seed=n_followers)}
+    config["design"]["formulation"] = formulation
     config.pop("simulation", None)  # the paper's initial states are for 11 agents
-    return ContainmentDelaySpec.from_dict(config)
+    with using(max_agents=max(200, n_followers + n_leaders), max_states=max(64, 2 * n_followers * 2)):
+        return ContainmentDelaySpec.from_dict(config)
+
+
+#: The largest team whose full design is attempted (the issue's measurement: M = 64 stops with MemoryError).
+FULL_LIMIT = 64
+
+
+def _team(n_followers: int) -> tuple[int, int]:
+    return n_followers, (20 if n_followers >= 1000 else 3)
+
+
+def _design_verify(n_followers: int, formulation: str) -> dict:
+    """The whole synthesis and ``verify`` of a team (M = 8: the paper's graph)."""
+    from lmi_design.designs.containment_delay import ContainmentDelaySpec, design
+    from lmi_design.verify import verify
+    from stability.limits import using
+
+    if n_followers == 8:
+        config = _zhou2025_config()
+        config["design"]["formulation"] = formulation
+        spec = ContainmentDelaySpec.from_dict(config)
+    else:
+        spec = _spec(*_team(n_followers), formulation=formulation)
+    start = time.perf_counter()
+    certificate = design(spec)
+    total = time.perf_counter() - start
+    with using(max_agents=max(200, spec.plant.network.n_agents)):
+        start = time.perf_counter()
+        report = verify(certificate)
+        seconds = time.perf_counter() - start
+    return {"design": total, "verify": seconds, "status": report.verdict.value,
+            "G1": certificate.gains["G1"], "G2": certificate.gains["G2"]}
+
+
+def _largest_tau2(n_followers: int, formulation: str, G1: list, G2: list) -> dict:
+    from lmi_design.designs.containment_delay import ContainmentDelaySpec, max_delay
+
+    if n_followers == 8:
+        config = _zhou2025_config()
+        config["design"]["formulation"] = formulation
+        spec = ContainmentDelaySpec.from_dict(config)
+    else:
+        spec = _spec(n_followers, 3, formulation=formulation)
+    start = time.perf_counter()
+    outcome = max_delay(spec.with_gains(G1, G2))
+    return {"tau2": outcome.max_delay, "seconds": time.perf_counter() - start, "trials": len(outcome.table)}
+
+
+def run_formulations(sizes: tuple[int, ...], conservatism: tuple[int, ...], *, cap_gb: float, timeout: float) -> None:
+    """Part 0: design + verify by formulation, then the conservatism table (module docstring)."""
+    header = f"{'team':<22}{'formulation':<13}{'design [s]':>11}{'verify [s]':>11}{'peak RSS [MB]':>15}  status"
+    print(header)
+    print("-" * len(header))
+    designed: dict[int, tuple[list, list]] = {}
+    for m in sizes:
+        for formulation in ("full", "scaled"):
+            if formulation == "full" and m > FULL_LIMIT:
+                print(f"{f'M = {m}':<22}{formulation:<13}{'not run: the full LMI of 10·M·n rows is out of memory at M = 64':>50}")
+                continue
+            outcome = run_isolated(_design_verify, (m, formulation), cap_gb=cap_gb, timeout=timeout)
+            if formulation == "scaled" and "G1" in outcome:
+                designed[m] = (outcome["G1"], outcome["G2"])
+            label = "paper (M = 8)" if m == 8 else f"M = {m}, {_team(m)[1]} leaders"
+            status = outcome.get("error") or outcome.get("status", "")
+            cells = "".join(f"{outcome[key]:>{width}.2f}" if key in outcome else f"{'-':>{width}}"
+                            for key, width in (("design", 11), ("verify", 11)))
+            print(f"{label:<22}{formulation:<13}{cells}{outcome.get('peak_rss_mb', float('nan')):>15.0f}  {status}",
+                  flush=True)
+    print("design = the whole synthesis (starts, alternating steps, certificate, its verification); verify = "
+          "design-gains verify once more\n")
+    header = f"{'graph':<16}{'gains':<18}{'τ2 full':>10}{'τ2 scaled':>11}{'ratio':>8}{'full [s]':>10}{'scaled [s]':>11}"
+    print(header)
+    print("-" * len(header))
+    for m in conservatism:
+        gains = [("scaled design", designed.get(m) or run_isolated(_design_verify, (m, "scaled"), cap_gb=cap_gb,
+                                                                    timeout=timeout))]
+        if m == 8:
+            gains.append(("printed", (PRINTED_G1, PRINTED_G2)))
+        for label, pair in gains:
+            if isinstance(pair, dict):
+                pair = (pair["G1"], pair["G2"]) if "G1" in pair else None
+            if pair is None:
+                print(f"{m:<16}{label:<18}  no scaled design")
+                continue
+            full = run_isolated(_largest_tau2, (m, "full", *pair), cap_gb=cap_gb, timeout=timeout)
+            scaled = run_isolated(_largest_tau2, (m, "scaled", *pair), cap_gb=cap_gb, timeout=timeout)
+            tf, ts = full.get("tau2"), scaled.get("tau2")
+            ratio = f"{ts / tf:>8.3f}" if tf and ts else f"{'-':>8}"
+            show = lambda o: f"{o['tau2']:.4g}" if o.get("tau2") else (o.get("error", "none")[:9])  # noqa: E731
+            graph = "paper (M = 8)" if m == 8 else f"random M = {m}"
+            print(f"{graph:<16}{label:<18}{show(full):>10}{show(scaled):>11}{ratio}"
+                  f"{full.get('seconds', float('nan')):>10.1f}{scaled.get('seconds', float('nan')):>11.1f}", flush=True)
+    print("τ2 = the largest verified transmission delay for those gains (max_delay, τ1 = 0.2 fixed); ratio = "
+          "scaled / full\n")
 
 
 def _certify(case: str, n_followers: int, solver: str) -> dict:
@@ -176,10 +273,18 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--sizes", type=int, nargs="+", help="follower counts M (default 8 16 32 64)")
     parser.add_argument("--solvers", nargs="+", choices=SOLVERS, help="solvers (default: all)")
     parser.add_argument("--skip-certification", action="store_true")
+    parser.add_argument("--skip-formulations", action="store_true")
+    parser.add_argument("--team-sizes", type=int, nargs="+", help="Part 0 teams (default 8 64 256 1000)")
+    parser.add_argument("--conservatism-sizes", type=int, nargs="+",
+                        help="Part 0 graphs for the τ2 comparison (default 8 16; 32 takes hours with the full LMI)")
     parser.add_argument("--skip-simulation", action="store_true")
     args = parser.parse_args(argv)
     sizes = args.sizes or ((8, 16) if args.quick else (8, 16, 32, 64))
     solvers = args.solvers or SOLVERS
+    if not args.skip_formulations:
+        run_formulations(tuple(args.team_sizes or ((8, 64) if args.quick else (8, 64, 256, 1000))),
+                         tuple(args.conservatism_sizes or ((8,) if args.quick else (8, 16))),
+                         cap_gb=args.cap_gb, timeout=args.timeout)
     if not args.skip_certification:
         header = (f"{'case':<16}{'solver':<15}{'LMI':>6}{'total [s]':>10}{'solve [s]':>10}{'verify [s]':>11}"
                   f"{'peak RSS [MB]':>15}  status")

@@ -30,3 +30,9 @@ def test_isolated_certification_row() -> None:
     row = bench.run_certification("fixed gains", 8, "cvxopt-direct", cap_gb=8.0, timeout=300.0)
     assert row.get("status", "").startswith("VERIFIED"), row
     assert row["peak_rss_mb"] > 0 and np.isfinite(row["total"])
+
+
+def test_scaled_design_row_is_verified() -> None:
+    row = bench.run_isolated(bench._design_verify, (16, "scaled"), cap_gb=4.0, timeout=300.0)
+    assert row.get("status") == "VERIFIED", row
+    assert row["peak_rss_mb"] > 0 and np.isfinite(row["design"]) and np.isfinite(row["verify"])
