@@ -140,3 +140,28 @@ def test_no_certificate_above_the_exact_margin_and_scaled_within_full(M, seed, g
         tau2 = fraction * margin.margin
         if _certified(_team_config(M, seed, G1, G2, tau2, "scaled")):
             assert _certified(_team_config(M, seed, G1, G2, tau2, "full")), (tau2, margin.margin)
+
+
+def test_a_team_table_generates_the_edges_it_names() -> None:
+    config = _config("team64")
+    config["network"] = {"followers": 12, "leaders": 2, "team": {"shape": "ring", "bidirectional": True}}
+    spec = ContainmentDelaySpec.from_dict(config)
+    assert [list(e) for e in spec.edges] == team_edges("ring", 12, n_leaders=2, bidirectional=True)
+    assert spec.to_dict()["network"]["edges"] == [list(e) for e in spec.edges]  # the certificate lists them
+    assert "team" not in spec.to_dict()["network"]
+
+
+@pytest.mark.parametrize("network, field", [
+    ({"followers": 4, "leaders": 1}, "network.edges"),
+    ({"followers": 4, "leaders": 1, "edges": [[1, 5, 1.0]], "team": {"shape": "ring"}}, "network.edges"),
+    ({"followers": 4, "leaders": 1, "team": {"seed": 1}}, "network.team"),
+    ({"followers": 4, "leaders": 1, "team": {"shape": "torus"}}, "network.team.shape"),
+    ({"followers": 4, "leaders": 1, "team": {"shape": "random", "seed": -1}}, "network.team.seed"),
+    ({"followers": 4, "leaders": 1, "team": {"shape": "ring", "colour": "red"}}, "network.team.colour"),
+])
+def test_a_bad_team_table_names_the_field(network, field) -> None:
+    config = _config("team64")
+    config["network"] = network
+    with pytest.raises(SpecError) as info:
+        ContainmentDelaySpec.from_dict(config)
+    assert info.value.field == field, str(info.value)
