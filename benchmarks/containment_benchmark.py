@@ -63,14 +63,13 @@ def _zhou2025_config() -> dict:
 
 def _spec(n_followers: int, n_leaders: int = 3, formulation: str = "full"):
     from lmi_design.designs.containment_delay import ContainmentDelaySpec
-    from stability.limits import using
 
     config = _zhou2025_config()
     config["network"] = {"followers": n_followers, "leaders": n_leaders,
                          "edges": random_edges(n_followers, n_leaders, seed=n_followers)}
     config["design"]["formulation"] = formulation
     config.pop("simulation", None)  # the paper's initial states are for 11 agents
-    with using(max_agents=max(200, n_followers + n_leaders), max_states=max(64, 2 * n_followers * 2)):
+    with _team_limits(n_followers):
         return ContainmentDelaySpec.from_dict(config)
 
 
@@ -82,11 +81,22 @@ def _team(n_followers: int) -> tuple[int, int]:
     return n_followers, (20 if n_followers >= 1000 else 3)
 
 
+def _team_limits(n_followers: int):
+    # what --max-agents / --max-states do on the command line, for a whole case (the design re-reads its spec)
+    from stability.limits import using
+
+    return using(max_agents=max(200, n_followers + 20), max_states=max(64, 4 * n_followers))
+
+
 def _design_verify(n_followers: int, formulation: str) -> dict:
     """The whole synthesis and ``verify`` of a team (M = 8: the paper's graph)."""
+    with _team_limits(n_followers):
+        return _design_verify_within_limits(n_followers, formulation)
+
+
+def _design_verify_within_limits(n_followers: int, formulation: str) -> dict:
     from lmi_design.designs.containment_delay import ContainmentDelaySpec, design
     from lmi_design.verify import verify
-    from stability.limits import using
 
     if n_followers == 8:
         config = _zhou2025_config()
@@ -97,10 +107,9 @@ def _design_verify(n_followers: int, formulation: str) -> dict:
     start = time.perf_counter()
     certificate = design(spec)
     total = time.perf_counter() - start
-    with using(max_agents=max(200, spec.plant.network.n_agents)):
-        start = time.perf_counter()
-        report = verify(certificate)
-        seconds = time.perf_counter() - start
+    start = time.perf_counter()
+    report = verify(certificate)
+    seconds = time.perf_counter() - start
     return {"design": total, "verify": seconds, "status": report.verdict.value,
             "G1": certificate.gains["G1"], "G2": certificate.gains["G2"]}
 
@@ -108,14 +117,15 @@ def _design_verify(n_followers: int, formulation: str) -> dict:
 def _largest_tau2(n_followers: int, formulation: str, G1: list, G2: list) -> dict:
     from lmi_design.designs.containment_delay import ContainmentDelaySpec, max_delay
 
-    if n_followers == 8:
-        config = _zhou2025_config()
-        config["design"]["formulation"] = formulation
-        spec = ContainmentDelaySpec.from_dict(config)
-    else:
-        spec = _spec(n_followers, 3, formulation=formulation)
-    start = time.perf_counter()
-    outcome = max_delay(spec.with_gains(G1, G2))
+    with _team_limits(n_followers):
+        if n_followers == 8:
+            config = _zhou2025_config()
+            config["design"]["formulation"] = formulation
+            spec = ContainmentDelaySpec.from_dict(config)
+        else:
+            spec = _spec(n_followers, 3, formulation=formulation)
+        start = time.perf_counter()
+        outcome = max_delay(spec.with_gains(G1, G2))
     return {"tau2": outcome.max_delay, "seconds": time.perf_counter() - start, "trials": len(outcome.table)}
 
 

@@ -121,9 +121,12 @@ class GraphFacts:
             grid = np.unique(np.concatenate([diag, np.linspace(diag.min(), diag.max(), 201)]))
             center = _short(float(grid[int(np.argmin(_norm_product_float(L, grid)))]))
             product = _norm_product(L, Fraction(center))
-            bound = float(f"{math.sqrt(float(product)) * (1 + 1e-6):.6g}") if product else 1e-6
-            while Fraction(bound) ** 2 <= product:  # the float estimate decided nothing: make it hold exactly
-                bound = math.nextafter(bound, math.inf)
+            bound, factor = (math.sqrt(float(product)) if product else 1e-6), 1 + 1e-6
+            # a short decimal just above √product, checked exactly; 6-digit rounding can land below the
+            # float estimate by 5e-6 relative, so the factor grows until the exact check holds (1–2 rounds)
+            while Fraction(short := float(f"{bound * factor:.6g}")) ** 2 <= product:
+                factor *= 1 + 1e-5
+            bound = short
             out[f"center_{name}"], out[f"bound_{name}"] = center, bound
         return cls(**out)
 

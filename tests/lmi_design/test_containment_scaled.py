@@ -114,6 +114,19 @@ def test_the_stated_bounds_are_above_the_spectral_norm(M: int, leaders: int, see
         assert evaluate_exact(condition, {})[0, 0] > 0
 
 
+@pytest.mark.parametrize("M", [8, 16, 64, 256])
+def test_the_facts_of_the_benchmark_teams_are_found_at_once(M: int) -> None:
+    # regression: a 6-digit rounding below √(‖N‖₁‖N‖∞) was raised one ulp at a time (1e10 steps, a hang)
+    from stability.limits import using
+
+    with using(max_agents=300):
+        network = random_team(M, n_leaders=3, seed=M)
+    facts = GraphFacts.for_network(network)
+    for condition in facts.conditions(network):
+        assert evaluate_exact(condition, {})[0, 0] > 0
+    assert facts.bound_L3 == float(f"{facts.bound_L3:.6g}")  # a short decimal
+
+
 def test_a_lowered_bound_or_a_moved_centre_is_seen_by_the_exact_value() -> None:
     network = random_team(12, n_leaders=3, seed=5)
     facts = GraphFacts.for_network(network)
