@@ -17,8 +17,9 @@ to a valid inequality for the team, so **one** LMI of the agent's size proves th
 ``V̇ + 2αV ≤ γ‖d‖²`` for ``V = Σ_k V_k(e_k, φ_k)``, whatever M is (:func:`agent_system`).
 
 The graph facts the condition rests on are :class:`GraphFacts`: the centres (any numbers) and the
-bounds ``ν``, proved exactly from the edge list through ``‖N‖₂² ≤ ‖N‖₁ ‖N‖∞`` (a sum over the
-nonzeros, no eigen-decomposition: :func:`GraphFacts.conditions`).
+bounds ``ν``, proved exactly from the edge list by the Schur test ``‖N‖₂² ≤ max_j (AᵀA p)_j/p_j``
+(A = |N|, stated weights p > 0; sums over the nonzeros, no eigen-decomposition:
+:func:`GraphFacts.conditions`).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -41,7 +43,7 @@ from stability.network import Network
 __all__ = ["GRAPH_FACT_KEYS", "GraphFacts", "agent_gain_factors", "agent_system", "interaction_blocks"]
 
 #: The decision keys of the graph facts, in the order of :class:`GraphFacts`' fields.
-GRAPH_FACT_KEYS = ("center_L3", "bound_L3", "center_L11", "bound_L11")
+GRAPH_FACT_KEYS = ("center_L3", "bound_L3", "weights_L3", "center_L11", "bound_L11", "weights_L11")
 
 #: The uncertainty blocks of the agent system, in order (derivation (S3)).
 interaction_blocks = ("H on e", "H on phi", "H on the L3 interaction", "L3 interaction", "L11 interaction")
@@ -51,30 +53,63 @@ def _laplacians(network: Network) -> dict[str, np.ndarray]:
     return {"L3": network.follower_laplacian, "L11": network.L11}
 
 
-def _norm_product(L: np.ndarray, center: Fraction) -> Fraction:
-    """``‖cI − L‖₁ · ‖cI − L‖∞`` exactly (the float entries of L are exact rationals), over the nonzeros."""
+def _absolute(L: np.ndarray, center: float) -> "scipy.sparse.csr_matrix":
+    import scipy.sparse as sp
+
+    return sp.csr_matrix(np.abs(center * np.eye(L.shape[0]) - L))
+
+
+def _schur_ratio(L: np.ndarray, center: Fraction, weights: tuple[float, ...]) -> Fraction:
+    """``max_j (AᵀA p)_j / p_j`` for ``A = |cI − L|`` and the weights p, exactly (over the nonzeros).
+
+    The Schur test: for any p > 0 and q = A p, ‖A x‖² ≤ Σ_i q_i Σ_j a_ij x_j²/p_j ≤ (this) ‖x‖²
+    (Cauchy–Schwarz row by row), and ‖N‖₂ ≤ ‖|N|‖₂ = ‖A‖₂. With p = 1 it is at most ‖N‖₁‖N‖∞.
+    """
     M = L.shape[0]
-    rows = [abs(center - Fraction(float(L[k, k]))) for k in range(M)]
-    cols = list(rows)
-    off_r, off_c = np.nonzero(L - np.diag(np.diag(L)))
-    for r, c in zip(off_r.tolist(), off_c.tolist()):
-        value = abs(Fraction(float(L[r, c])))
-        rows[r] += value
-        cols[c] += value
-    return max(rows) * max(cols)
+    entries: list[tuple[int, int, Fraction]] = []
+    rows, cols = np.nonzero(L - np.diag(np.diag(L)))
+    for r, c in zip(rows.tolist(), cols.tolist()):
+        entries.append((r, c, abs(Fraction(float(L[r, c])))))
+    for k in range(M):
+        value = abs(center - Fraction(float(L[k, k])))
+        if value:
+            entries.append((k, k, value))
+    p = [Fraction(w) for w in weights]
+    q = [Fraction(0)] * M
+    for r, c, a in entries:
+        q[r] += a * p[c]
+    out = [Fraction(0)] * M
+    for r, c, a in entries:
+        out[c] += a * q[r]
+    return max(value / weight for value, weight in zip(out, p))
 
 
-def _norm_product_float(L: np.ndarray, centers: np.ndarray) -> np.ndarray:
-    """The same product for many centres at once, in float64 (only to choose a centre)."""
-    diag = np.diag(L)
-    off = np.abs(L - np.diag(diag))
-    row_off, col_off = off.sum(axis=1), off.sum(axis=0)
-    spread = np.abs(centers[:, None] - diag[None, :])
-    return (spread + row_off).max(axis=1) * (spread + col_off).max(axis=1)
+def _perron_weights(L: np.ndarray, center: float, iterations: int = 300) -> tuple[np.ndarray, float]:
+    """Positive weights near the Perron vector of AᵀA (A = |cI − L|) and the float Schur ratio they give."""
+    A = _absolute(L, center)
+    B = (A.T @ A).tocsr()
+    p = np.ones(L.shape[0])
+    for _ in range(iterations):
+        p = B @ p + 1e-9 * p.max()  # the floor keeps every weight positive on a reducible graph
+        p /= p.max()
+    p = np.maximum(p, 1e-6)
+    ratio = float(np.max((B @ p) / p))
+    return p, ratio
 
 
 def _short(value: float) -> float:
     return float(f"{value:.4g}")
+
+
+def _weights_tuple(value: object, key: str) -> tuple[float, ...]:
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or not len(value):  # type: ignore[arg-type]
+        raise SpecError(f"decision.{key}", f"expected a list of numbers > 0, got {value!r}")
+    out = []
+    for i, item in enumerate(value):  # type: ignore[union-attr]
+        if isinstance(item, bool) or not isinstance(item, (int, float)) or not 0 < float(item) < math.inf:
+            raise SpecError(f"decision.{key}[{i}]", f"expected a finite number > 0, got {item!r}")
+        out.append(float(item))
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -88,24 +123,32 @@ class GraphFacts:
         ones make ``‖N‖`` small).
     bound_L3, bound_L11 : float
         ``ν3``, ``ν11`` > 0. They are claims about the graph: :meth:`conditions` proves
-        ``ν² > ‖N‖₁‖N‖∞ ≥ ‖N‖₂²`` exactly.
+        ``ν² > max_j (AᵀA p)_j/p_j ≥ ‖N‖₂²`` exactly (the Schur test, ``A = |N|``).
+    weights_L3, weights_L11 : tuple of float
+        The Schur test's weights ``p > 0``, one per follower (any positive weights are sound; near
+        the Perron vector of AᵀA the test gives ‖|N|‖₂).
 
     Examples
     --------
     >>> from stability.teams import ring_team
     >>> facts = GraphFacts.for_network(ring_team(4, n_leaders=2))
-    >>> facts.center_L3, facts.center_L11, facts.bound_L3 > 1.0
-    (1.0, 1.5, True)
+    >>> facts.center_L3, facts.center_L11, round(facts.bound_L3, 3)
+    (1.0, 1.5, 1.0)
     """
 
     center_L3: float
     bound_L3: float
+    weights_L3: tuple[float, ...]
     center_L11: float
     bound_L11: float
+    weights_L11: tuple[float, ...]
 
     def __post_init__(self) -> None:
         for key in GRAPH_FACT_KEYS:
             value = getattr(self, key)
+            if key.startswith("weights"):
+                object.__setattr__(self, key, _weights_tuple(value, key))
+                continue
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise SpecError(f"decision.{key}", f"expected a finite number, got {value!r}")
             if key.startswith("bound") and not value > 0:
@@ -114,49 +157,63 @@ class GraphFacts:
 
     @classmethod
     def for_network(cls, network: Network) -> "GraphFacts":
-        """Centres minimising ``‖N‖₁‖N‖∞`` on a grid of the degrees, and the bounds just above it (proved)."""
-        out: dict[str, float] = {}
+        """Centres and weights making the Schur bound small, and the bounds just above it (proved exactly)."""
+        out: dict[str, Any] = {}
         for name, L in _laplacians(network).items():
             diag = np.diag(L)
-            grid = np.unique(np.concatenate([diag, np.linspace(diag.min(), diag.max(), 201)]))
-            center = _short(float(grid[int(np.argmin(_norm_product_float(L, grid)))]))
-            product = _norm_product(L, Fraction(center))
-            bound, factor = (math.sqrt(float(product)) if product else 1e-6), 1 + 1e-6
-            # a short decimal just above √product, checked exactly; 6-digit rounding can land below the
+            grid = np.unique(np.concatenate([np.linspace(diag.min(), diag.max(), 21), [np.median(diag)]]))
+            candidates = [(_perron_weights(L, float(c), 60)[1], float(c)) for c in grid]
+            center = _short(min(candidates)[1])
+            weights, _ = _perron_weights(L, center)
+            weights = tuple(float(f"{w:.6g}") for w in weights)
+            ratio = _schur_ratio(L, Fraction(center), weights)
+            bound, factor = (math.sqrt(float(ratio)) if ratio else 1e-6), 1 + 1e-6
+            # a short decimal just above √ratio, checked exactly; 6-digit rounding can land below the
             # float estimate by 5e-6 relative, so the factor grows until the exact check holds (1–2 rounds)
-            while Fraction(short := float(f"{bound * factor:.6g}")) ** 2 <= product:
+            while Fraction(short := float(f"{bound * factor:.6g}")) ** 2 <= ratio:
                 factor *= 1 + 1e-5
-            bound = short
-            out[f"center_{name}"], out[f"bound_{name}"] = center, bound
+            out[f"center_{name}"], out[f"bound_{name}"], out[f"weights_{name}"] = center, short, weights
         return cls(**out)
 
     @classmethod
     def from_decision(cls, decision: Mapping[str, object]) -> "GraphFacts":
-        """Read the four facts from a certificate's ``decision`` (errors name ``decision.<key>``)."""
+        """Read the facts from a certificate's ``decision`` (errors name ``decision.<key>``)."""
         missing = [key for key in GRAPH_FACT_KEYS if key not in decision]
         if missing:
             raise SpecError(f"decision.{missing[0]}", "missing (a scaled certificate states its graph facts)")
-        return cls(**{key: decision[key] for key in GRAPH_FACT_KEYS})  # type: ignore[arg-type]
+        values = dict((key, decision[key]) for key in GRAPH_FACT_KEYS)
+        for key in ("weights_L3", "weights_L11"):
+            row = values[key]
+            if not isinstance(row, (list, tuple)) or len(row) != 1 or not isinstance(row[0], (list, tuple)):
+                raise SpecError(f"decision.{key}", f"expected one row of weights [[p_1, …, p_M]], got {row!r}")
+            values[key] = row[0]
+        return cls(**values)  # type: ignore[arg-type]
 
-    def to_decision(self) -> dict[str, float]:
-        """The four facts as ``decision`` keys."""
-        return {key: getattr(self, key) for key in GRAPH_FACT_KEYS}
+    def to_decision(self) -> dict[str, Any]:
+        """The facts as ``decision`` keys (the weights as a 1×M matrix, the format's shape for a vector)."""
+        return {key: [list(value)] if isinstance(value, tuple) else value
+                for key in GRAPH_FACT_KEYS for value in (getattr(self, key),)}
 
     def conditions(self, network: Network) -> tuple[MatrixCondition, MatrixCondition]:
-        """``ν² − ‖N‖₁‖N‖∞ > 0`` for L3 and L11: two 1×1 conditions whose value is computed exactly here.
+        """``ν² − max_j (AᵀA p)_j/p_j > 0`` for L3 and L11: two 1×1 conditions whose value is computed exactly.
 
         The value is a constant of the problem (the edge list) and of the stated facts; verify
-        proves its sign like any condition. ``‖N‖₂² ≤ ‖N‖₁‖N‖∞`` (Hölder) makes it a bound on the
-        spectral norm.
+        proves its sign like any condition. The Schur test (:func:`_schur_ratio`) makes it a bound on
+        ``‖N‖₂``. Weights of another length than the team are refused, naming the key.
         """
         out = []
         for name, L in _laplacians(network).items():
+            weights = getattr(self, f"weights_{name}")
+            if len(weights) != L.shape[0]:
+                raise SpecError(f"decision.weights_{name}",
+                                f"expected {L.shape[0]} weights (one per follower), got {len(weights)}")
             center, bound = Fraction(getattr(self, f"center_{name}")), Fraction(getattr(self, f"bound_{name}"))
-            slack = bound**2 - _norm_product(L, center)
+            slack = bound**2 - _schur_ratio(L, center, weights)
             out.append(MatrixCondition(
                 f"graph_{name}", 1, (Term(None, [[Fraction(1)]], [[Fraction(1)]], scale=slack),), "positive",
-                f"ν² > ‖N‖₁‖N‖∞ ≥ ‖N‖₂² for N = {getattr(self, f'center_{name}')!r}·I − {name} "
-                f"(ν = decision.bound_{name}): the interaction bound of derivation (S2)"))
+                f"ν² > max_j (AᵀA p)_j/p_j ≥ ‖N‖₂² for N = {getattr(self, f'center_{name}')!r}·I − {name}, "
+                f"A = |N|, p = decision.weights_{name} (ν = decision.bound_{name}): the interaction bound of "
+                "derivation (S2), by the Schur test"))
         return out[0], out[1]
 
 

@@ -442,7 +442,7 @@ def _assumptions(spec: ContainmentDelaySpec) -> list:
         out.append({"name": "graph interaction bounds",
                     "statement": "‖cI − L‖₂ ≤ ν for (c, ν) = (decision.center_L3, decision.bound_L3) and "
                                  "(decision.center_L11, decision.bound_L11): proved by the conditions graph_L3, "
-                                 "graph_L11 (ν² > ‖N‖₁‖N‖∞ exactly, docs/derivations/containment_scaled.md (S2))"})
+                                 "graph_L11 (the Schur test with decision.weights_*, exactly: docs/derivations/containment_scaled.md (S2))"})
     if spec.options.leader_spread is not None:
         out.append({"name": "leader spread", "statement": "max_{i,j leaders} ‖x_i(t) − x_j(t)‖ ≤ Δ for all t",
                     "value": spec.options.leader_spread})

@@ -9,6 +9,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -130,19 +132,44 @@ def test_the_facts_of_the_benchmark_teams_are_found_at_once(M: int) -> None:
 def test_a_lowered_bound_or_a_moved_centre_is_seen_by_the_exact_value() -> None:
     network = random_team(12, n_leaders=3, seed=5)
     facts = GraphFacts.for_network(network)
-    low = GraphFacts(facts.center_L3, facts.bound_L3 * (1 - 1e-3), facts.center_L11, facts.bound_L11)
+    low = dataclasses.replace(facts, bound_L3=facts.bound_L3 * (1 - 1e-3))
     assert evaluate_exact(low.conditions(network)[0], {})[0, 0] < 0
-    moved = GraphFacts(facts.center_L3 + 5.0, facts.bound_L3, facts.center_L11, facts.bound_L11)
+    moved = dataclasses.replace(facts, center_L3=facts.center_L3 + 5.0)
     assert evaluate_exact(moved.conditions(network)[0], {})[0, 0] < 0
+    # the weights are part of the claim: uniform weights give the weaker 1-∞ test, which the stated ν fails
+    uniform = dataclasses.replace(facts, weights_L11=(1.0,) * 12)
+    assert evaluate_exact(uniform.conditions(network)[1], {})[0, 0] < 0
+
+
+def test_the_schur_test_is_never_below_the_spectral_norm_whatever_the_weights() -> None:
+    from lmi_design.containment_scaled import _schur_ratio
+
+    rng = np.random.default_rng(3)
+    for seed in range(20):
+        network = random_team(int(rng.integers(2, 25)), n_leaders=2, seed=seed)
+        L = network.L11
+        center = float(rng.uniform(0, 4))
+        weights = tuple(float(w) for w in rng.uniform(0.01, 1.0, L.shape[0]))
+        ratio = float(_schur_ratio(L, Fraction(center), weights))
+        assert np.linalg.norm(center * np.eye(L.shape[0]) - L, 2) ** 2 <= ratio * (1 + 1e-12)
 
 
 def test_facts_are_read_strictly() -> None:
     with pytest.raises(SpecError, match="decision.bound_L3"):
-        GraphFacts(1.0, 0.0, 1.0, 1.0)
+        GraphFacts(1.0, 0.0, (1.0,), 1.0, 1.0, (1.0,))
     with pytest.raises(SpecError, match="decision.center_L11"):
-        GraphFacts(1.0, 1.0, True, 1.0)  # type: ignore[arg-type]
+        GraphFacts(1.0, 1.0, (1.0,), True, 1.0, (1.0,))  # type: ignore[arg-type]
     with pytest.raises(SpecError, match="decision.bound_L11"):
-        GraphFacts.from_decision({"center_L3": 1.0, "bound_L3": 1.0, "center_L11": 1.0})
+        GraphFacts.from_decision({"center_L3": 1.0, "bound_L3": 1.0, "weights_L3": [[1.0]], "center_L11": 1.0,
+                                  "weights_L11": [[1.0]]})
+    with pytest.raises(SpecError, match="decision.weights_L3: expected one row"):
+        GraphFacts.from_decision({"center_L3": 1.0, "bound_L3": 1.0, "weights_L3": [1.0], "center_L11": 1.0,
+                                  "bound_L11": 1.0, "weights_L11": [[1.0]]})
+    with pytest.raises(SpecError, match=r"decision.weights_L3\[1\]"):
+        GraphFacts(1.0, 1.0, (1.0, 0.0), 1.0, 1.0, (1.0,))
+    network = random_team(3, seed=1)
+    with pytest.raises(SpecError, match="decision.weights_L3: expected 3 weights"):
+        GraphFacts(1.0, 9.0, (1.0,), 1.0, 9.0, (1.0, 1.0, 1.0)).conditions(network)
 
 
 def test_gain_factors_reproduce_the_agent_system() -> None:
