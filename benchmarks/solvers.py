@@ -125,8 +125,7 @@ def _direct(data, library: str) -> tuple[str, float, float]:
             [clarabel.NonnegativeConeT(1)]
         for F0, Fs in blocks:
             n = F0.shape[0]
-            iu = np.triu_indices(n)  # column-major upper triangle = row-major lower: Clarabel's svec order
-            cols, rows = iu
+            rows, cols = np.tril_indices(n)  # row-major lower = column-major upper: Clarabel's svec order
             scale = np.where(rows == cols, 1.0, np.sqrt(2.0))
             rows_A.append(-np.column_stack([F[cols, rows] * scale for F in Fs]))
             rows_b.append(F0[cols, rows] * scale)
@@ -162,14 +161,17 @@ def _direct(data, library: str) -> tuple[str, float, float]:
     from cvxopt import solvers
 
     # cvxopt conelp: G x + s = h, s ∈ K; s = F(x) ⇒ G = −[vec F_k], h = vec F0
+    # 1×1 blocks are linear inequalities (CHOMPACK's clique conversion wants matrices of size ≥ 2)
+    scalars = [(F0, Fs) for F0, Fs in blocks if F0.shape[0] == 1]
+    matrices = [(F0, Fs) for F0, Fs in blocks if F0.shape[0] > 1]
     G_rows, h_rows = [np.append(data.trace_row, 0.0)[None, :]], [np.array([data.trace_bound])]
-    for F0, Fs in blocks:
+    for F0, Fs in scalars + matrices:
         G_rows.append(-np.column_stack([F.reshape(-1, order="F") for F in Fs]))
         h_rows.append(F0.reshape(-1, order="F"))
     G = sp.coo_matrix(np.vstack(G_rows))
     c = np.zeros(n_x)
     c[-1] = -1.0
-    dims = {"l": 1, "q": [], "s": [F0.shape[0] for F0, _ in blocks]}
+    dims = {"l": 1 + len(scalars), "q": [], "s": [F0.shape[0] for F0, _ in matrices]}
     problem = (cvxopt.matrix(c), cvxopt.spmatrix(G.data.tolist(), G.row.tolist(), G.col.tolist(), G.shape),
                cvxopt.matrix(np.concatenate(h_rows)), dims)
     start = time.perf_counter()
