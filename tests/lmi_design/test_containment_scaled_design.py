@@ -165,3 +165,25 @@ def test_a_bad_team_table_names_the_field(network, field) -> None:
     with pytest.raises(SpecError) as info:
         ContainmentDelaySpec.from_dict(config)
     assert info.value.field == field, str(info.value)
+
+
+@pytest.mark.slow
+def test_a_thousand_follower_team_through_the_cli(tmp_path, capsys) -> None:
+    # The done-when: design-gains containment-delay --config with M = 1,000 and formulation = "scaled"
+    # designs, certifies and verifies; without --max-agents the size is refused at once, naming the flag.
+    from lmi_design.cli import main
+
+    text = example_text("containment-delay", "team64")
+    start, end = text.index("[network]"), text.index("[design]")
+    config = tmp_path / "team1000.toml"
+    config.write_text(text[:start] + '[network]\nfollowers = 1000\nleaders = 20\nteam = { shape = "random", seed = 7 }\n\n'
+                      + text[end:], encoding="utf-8")
+    out = tmp_path / "team1000.json"
+    assert main(["containment-delay", "--config", str(config), "--out", str(out), "--quiet"]) == 2
+    assert "--max-agents" in capsys.readouterr().err and not out.exists()
+    assert main(["containment-delay", "--config", str(config), "--out", str(out), "--quiet", "--max-agents", "1020"]) == 0
+    capsys.readouterr()
+    assert main(["verify", str(out), "--max-agents", "1020"]) == 0
+    assert capsys.readouterr().out.startswith("VERIFIED")
+    certificate = json.loads(out.read_text(encoding="utf-8"))
+    assert certificate["problem"]["network"]["followers"] == 1000 and len(certificate["decision"]["P"]) == 4
