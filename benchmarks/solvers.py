@@ -221,7 +221,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.only:
         cases = [case for case in cases if case[0] == args.only]
     rows = []
-    header = f"{'problem':<16}{'solver':<15}{'solve [s]':>10}{'total [s]':>10}{'peak RSS [MB]':>15}  status"
+    header = f"{'problem':<24}{'solver':<17}{'solve [s]':>10}{'total [s]':>10}{'peak RSS [MB]':>15}  status"
     print(header)
     print("-" * len(header))
     for kind, size, order in cases:
@@ -234,7 +234,7 @@ def main(argv: list[str] | None = None) -> int:
             shown_solve = f"{outcome['solver_time']:.3f}" if "solver_time" in outcome else "-"
             shown_mem = f"{outcome['peak_rss_mb']:.0f}" if "peak_rss_mb" in outcome else "-"
             status = outcome.get("error") or f"{outcome['status']}, margin {outcome['margin']:.2e}"
-            print(f"{label:<16}{solver:<15}{shown_solve:>10}{shown_time:>10}{shown_mem:>15}  {status}", flush=True)
+            print(f"{label:<24}{solver:<17}{shown_solve:>10}{shown_time:>10}{shown_mem:>15}  {status}", flush=True)
     if args.json:
         print(json.dumps(rows, indent=2))
     return 0
