@@ -32,6 +32,7 @@ def test_isolated_certification_row() -> None:
     assert row["peak_rss_mb"] > 0 and np.isfinite(row["total"])
 
 
+@pytest.mark.slow
 def test_scaled_design_row_is_verified() -> None:
     row = bench.run_isolated(bench._design_verify, (16, "scaled"), cap_gb=4.0, timeout=300.0)
     assert row.get("status") == "VERIFIED", row

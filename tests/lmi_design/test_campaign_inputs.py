@@ -199,6 +199,7 @@ def test_with_the_limit_raised_a_billion_points_cost_nothing_until_asked_for(tmp
         assert campaign_digest(load_campaign(path)) == digest
 
 
+@pytest.mark.slow
 def test_cli_refuses_a_billion_points_at_once_and_runs_ten_with_the_flag(tmp_path, capsys):
     path = campaign_file(tmp_path, F6.format(n=10**9).replace("bipartite-switching", "delay-stability")
                          .replace("bounds.Tf_max", "bounds.certified_delay[0]")

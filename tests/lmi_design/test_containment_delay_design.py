@@ -104,6 +104,7 @@ def test_gain_factors_reproduce_the_closed_loop() -> None:
     assert np.allclose(F[:, h:h + size], full.uncertainty.F_delayed[0] - zero.uncertainty.F_delayed[0])
 
 
+@pytest.mark.slow
 def test_gain_step_is_the_schur_complement_of_phi() -> None:
     spec = _spec("zhou2025", decay=0.02)
     plant = spec.plant
@@ -174,6 +175,7 @@ def test_bad_input_names_the_field(edit, field, tmp_path, capsys) -> None:
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_malformed_toml_and_infeasible_exit_codes(tmp_path, capsys) -> None:
     path = tmp_path / "bad.toml"
     path.write_text("[system\nA = 1", encoding="utf-8")

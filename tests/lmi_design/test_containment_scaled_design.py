@@ -76,6 +76,7 @@ def test_a_removed_graph_fact_is_refuted(scaled_certificate) -> None:
     assert report.verdict is Verdict.REFUTED and "center_L3" in report.message
 
 
+@pytest.mark.slow
 def test_a_full_certificate_relabelled_scaled_is_refuted() -> None:
     full = design(ContainmentDelaySpec.from_dict(_config(formulation="full", G1=[[0.0194, 0.0383]],
                                                          G2=[[-0.0768], [0.3482]])))
@@ -96,6 +97,7 @@ def test_auto_resolves_by_the_team_size() -> None:
         ContainmentDelaySpec.from_dict(_config(formulation="tiny"))
 
 
+@pytest.mark.slow
 def test_the_64_follower_example_is_certified_with_nonzero_gains() -> None:
     cert = design(ContainmentDelaySpec.from_dict(tomllib.loads(example_text("containment-delay", "team64"))))
     assert verify(Certificate.from_dict(json.loads(json.dumps(cert.to_dict())))).verdict is Verdict.VERIFIED

@@ -120,6 +120,7 @@ def test_target_hull_distance_is_the_faction_hull(short_result) -> None:
             assert distance[k, i] == pytest.approx(expected, abs=1e-6)
 
 
+@pytest.mark.slow
 def test_cli_simulates_and_refuses_a_bad_horizon(certificate, tmp_path, capsys) -> None:
     path = write_certificate(certificate, tmp_path / "cert.json")
     assert main(["simulate", str(path), "--t-end", "-1", "--out", str(tmp_path / "bad")]) == 2

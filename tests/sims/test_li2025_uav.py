@@ -249,6 +249,7 @@ def _cross_track_run(mu4, y0, t_end, dt=0.01):
     return out
 
 
+@pytest.mark.slow
 def test_cross_track_error_follows_the_heading_balance_model():
     # docs/reconstruction/li2025.md, finding 3: once x_e ≈ 0 and θ̇_e ≈ 0 the heading sits at
     # θ_e* = (μ2 v̂|y_e|/(μ3(1 + y_e²)))^{1/μ4} and ẏ_e = −v̂ sin θ_e*. The reference is that 1-D model

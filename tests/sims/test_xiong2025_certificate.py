@@ -64,6 +64,7 @@ def test_cli_simulate_writes_the_run_and_reports_progress(certificate, tmp_path,
     assert "leader and DFTO" in captured.err and "followers" in captured.err
 
 
+@pytest.mark.slow
 def test_one_controller_gives_the_same_dfto_and_that_controllers_numbers(certificate):
     """The DFTO does not depend on the followers: a run of ASDE alone (what the Monte Carlo campaign
     runs) has the full run's DFTO time and ASDE's own numbers, and no between-controller claims."""
