@@ -6,6 +6,9 @@ Public API
 Network model
     :class:`Network`, :class:`BalanceResult`, :func:`structural_balance`,
     :func:`apply_gauge`, :class:`LinearModel`, :func:`as_matrices`
+Test teams (any size, every follower reached by a leader)
+    :func:`ring_team`, :func:`line_team`, :func:`star_team`, :func:`grid_team`, :func:`random_team`,
+    :func:`team_network`, :func:`team_edges`, :data:`TEAM_SHAPES`
 Delay margins (the ground truth for every certified delay)
     :func:`exact_delay_margin`, :class:`DelayMarginResult`, :class:`DelayCrossing`,
     :func:`rightmost_roots`, :class:`RightmostRoots`, :func:`spectral_abscissa`
@@ -82,6 +85,16 @@ from stability.kang2025_theorem import (
 from stability.kang2025_xi import XiConstants, XiMatrices, xi_constants, xi_matrices
 from stability.models import LinearModel, as_matrices
 from stability.network import Network
+from stability.teams import (
+    TEAM_SHAPES,
+    grid_team,
+    line_team,
+    random_team,
+    ring_team,
+    star_team,
+    team_edges,
+    team_network,
+)
 from stability.settling import (
     SettlingTime,
     SwitchedSettlingTime,
@@ -189,6 +202,14 @@ __all__ = [
     "load_topologies",
     "MatrixValidationError",
     "Network",
+    "TEAM_SHAPES",
+    "grid_team",
+    "line_team",
+    "random_team",
+    "ring_team",
+    "star_team",
+    "team_edges",
+    "team_network",
     "practical_fixed_time_bound",
     "rightmost_roots",
     "RightmostRoots",
