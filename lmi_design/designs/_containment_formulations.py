@@ -17,7 +17,7 @@ import numpy as np
 
 from lmi_design.conditions import ConditionSet, MatrixCondition, Term
 from lmi_design.containment import ContainmentPlant, closed_loop
-from lmi_design.containment_scaled import GRAPH_FACT_KEYS, GraphFacts, agent_gain_factors, agent_system
+from lmi_design.containment_scaled import GraphFacts, agent_gain_factors, agent_system
 from lmi_design.containment_synthesis import gain_step_conditions, schur_gain_step
 from lmi_design.lkf import BlockStructure, LKFChoice, _Layout, build_lkf_conditions, lyapunov_matrix, lyapunov_terms
 
@@ -32,11 +32,11 @@ FORMULATIONS = ("full", "scaled", "auto")
 AUTO_FULL_STATES = 32
 
 
-def resolve_formulation(formulation: str, plant: ContainmentPlant) -> str:
-    """``full`` or ``scaled`` for a config's ``design.formulation`` (``auto`` decided by the team's size)."""
+def resolve_formulation(formulation: str, followers: int, states: int) -> str:
+    """``full`` or ``scaled`` for a config's ``design.formulation`` (``auto`` decided by 2·M·n, the team's size)."""
     if formulation != "auto":
         return formulation
-    return "full" if 2 * plant.M * plant.n <= AUTO_FULL_STATES else "scaled"
+    return "full" if 2 * followers * states <= AUTO_FULL_STATES else "scaled"
 
 
 def graph_weights(L11: np.ndarray) -> tuple[float, ...]:
@@ -185,6 +185,3 @@ def formulation_for(plant: ContainmentPlant, options: Any, decision: Mapping[str
     facts = GraphFacts.from_decision(decision) if decision is not None else GraphFacts.for_network(plant.network)
     return ScaledFormulation(plant, options.decay, facts)
 
-
-#: Keys a scaled certificate holds under ``decision`` besides the LKF variables and the gains.
-EXTRA_DECISION_KEYS = GRAPH_FACT_KEYS

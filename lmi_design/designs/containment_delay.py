@@ -42,7 +42,6 @@ from lmi_design.conditions import ConditionSet, MatrixCondition, Term
 from lmi_design.containment import ContainmentPlant, closed_loop
 from lmi_design.containment_synthesis import nominal_gains
 from lmi_design.designs._containment_formulations import (
-    AUTO_FULL_STATES,
     FORMULATIONS,
     Formulation,
     formulation_for,
@@ -301,8 +300,9 @@ class ContainmentDelaySpec:
         A = real_array(system["A"], "system.A", (None, None), square=True, limit=("max_states", "states"))
         network, edge_rows = _network(config["network"])
         design = dict(config.get("design", {}))
-        formulation = DesignOptions(formulation=design.get("formulation", "auto")).formulation
-        if formulation == "full" or (formulation == "auto" and 2 * network.n_followers * A.shape[0] <= AUTO_FULL_STATES):
+        formulation = resolve_formulation(DesignOptions(formulation=design.get("formulation", "auto")).formulation,
+                                          network.n_followers, A.shape[0])
+        if formulation == "full":
             # the full condition's LKF matrices have the closed loop's 2·M·n rows (squared, exact)
             check_size(2 * network.n_followers * A.shape[0], "max_states", "network.followers",
                        "closed-loop states (2 × followers × n) of the full condition (design.formulation = 'scaled' "
@@ -310,7 +310,7 @@ class ContainmentDelaySpec:
         plant = ContainmentPlant(A=A, B=system["B"], C=system["C"], D=system["D"], E=unc["E"],
                                  F1=unc["F1"], F2=unc["F2"], lipschitz=nonlinearity.lipschitz,
                                  tau1=delays["tau1"], tau2=delays["tau2"], network=network)
-        design["formulation"] = resolve_formulation(formulation, plant)
+        design["formulation"] = formulation
         options = DesignOptions(**design)
         if options.G1 is not None:
             closed_loop(plant, options.G1, options.G2)  # dimension check of the fixed gains, naming gains.G1/G2
@@ -468,11 +468,13 @@ class _Iterate:
     G2: np.ndarray
     result: Any
     conditions: ConditionSet
+    form: Formulation
 
 
 def _step_a(form: Formulation, G1, G2, solver: str) -> _Iterate:
     conditions = form.lkf_conditions(G1, G2)
-    return _Iterate(np.asarray(G1, float), np.asarray(G2, float), solve_conditions(conditions, solver=solver), conditions)
+    return _Iterate(np.asarray(G1, float), np.asarray(G2, float), solve_conditions(conditions, solver=solver),
+                    conditions, form)
 
 
 def synthesise(spec: ContainmentDelaySpec, *, solver: str | None = None,
@@ -585,7 +587,7 @@ def design(spec: ContainmentDelaySpec, *, solver: str | None = None,
                               f"{result.status.value}, margin {result.margin:.3g}){which}; {hint}")
     decision = {name: value.tolist() for name, value in result.values.items()}
     decision["G1"], decision["G2"] = best.G1.tolist(), best.G2.tolist()
-    decision.update(_formulation(spec).decision_extras())
+    decision.update(best.form.decision_extras())  # the graph facts the synthesis' conditions used
     draft = draft_certificate(spec, decision, dict(result.to_dict(), synthesis=history))
     report = verify(draft)
     if not report.verified:
